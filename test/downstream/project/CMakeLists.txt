@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.25)
+project(arbiter_downstream LANGUAGES CXX)
+find_package(arbiter 0.1 REQUIRED)
+add_executable(downstream main.cpp)
+target_link_libraries(downstream PRIVATE arbiter::arbitration)

@@ -1,0 +1,16 @@
+# The `arbiter` command line (build/bin/arbiter). Every tools/src/*.cpp is part of it; each
+# subcommand registers itself (see tools/include/arbiter/tools/subcommand.hpp), so adding a
+# subcommand means adding one file.
+file(GLOB ARBITER_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_executable(arbiter ${ARBITER_TOOL_SOURCES})
+target_include_directories(arbiter PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include
+  ${PROJECT_SOURCE_DIR}/examples/include)
+foreach(module IN LISTS ARBITER_MODULES)
+  if(TARGET arbiter_${module})
+    target_link_libraries(arbiter PRIVATE arbiter::${module})
+    string(TOUPPER ${module} upper)
+    target_compile_definitions(arbiter PRIVATE ARBITER_HAVE_${upper}=1)
+  endif()
+endforeach()
+arbiter_warnings(arbiter)
+install(TARGETS arbiter RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
