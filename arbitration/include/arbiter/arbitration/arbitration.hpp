@@ -1,6 +1,7 @@
 #pragma once
 // The arbitration kernel in one include. Semantics: docs/semantics.md.
 
+#include "arbiter/arbitration/abstract.hpp"
 #include "arbiter/arbitration/arbitrator.hpp"
 #include "arbiter/arbitration/behavior.hpp"
 #include "arbiter/arbitration/contracts.hpp"
