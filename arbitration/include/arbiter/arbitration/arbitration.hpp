@@ -6,6 +6,7 @@
 #include "arbiter/arbitration/behavior.hpp"
 #include "arbiter/arbitration/contracts.hpp"
 #include "arbiter/arbitration/cost_arbitrator.hpp"
+#include "arbiter/arbitration/describe.hpp"
 #include "arbiter/arbitration/graph.hpp"
 #include "arbiter/arbitration/node.hpp"
 #include "arbiter/arbitration/print.hpp"

@@ -15,13 +15,13 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
-#include <unordered_set>
 #include <utility>
 #include <vector>
 
 #include "arbiter/arbitration/arbitrator.hpp"
 #include "arbiter/arbitration/behavior.hpp"
 #include "arbiter/arbitration/cost_arbitrator.hpp"
+#include "arbiter/arbitration/describe.hpp"
 #include "arbiter/arbitration/random_arbitrator.hpp"
 #include "arbiter/arbitration/state.hpp"
 #include "arbiter/arbitration/trace.hpp"
@@ -73,8 +73,7 @@ class Graph {
       : root_(std::move(root)), verifier_(std::move(verifier)), tracing_(options.trace) {
     if (!root_) throw std::invalid_argument("arbiter: Graph needs a root node");
     if (!verifier_) throw std::invalid_argument("arbiter: Graph needs a verifier (use acceptAll())");
-    std::unordered_set<const NodeType*> seen;
-    flatten(root_.get(), -1, -1, OptionFlags{}, 1.0, nullptr, 0, seen);
+    build();
     const auto n = slots_.size();
     scratch_.resize(n);
     persist_.resize(n);
@@ -254,69 +253,41 @@ class Graph {
 
   // ----- construction ---------------------------------------------------------------------
 
-  void flatten(NodeType* node, std::int32_t parent, std::int32_t indexInParent, OptionFlags flags, double weight,
-               const CostEstimator<Env, Cmd>* estimator, std::int32_t depth,
-               std::unordered_set<const NodeType*>& seen) {
-    if (!seen.insert(node).second) {
-      throw std::invalid_argument("arbiter: node '" + node->name() + "' appears twice in the graph (second time under '" +
-                                  slots_[static_cast<std::size_t>(parent)].node->name() +
-                                  "'); every behavior instance must have exactly one place");
-    }
-    const auto index = static_cast<std::int32_t>(slots_.size());
-    Slot slot;
-    slot.node = node;
-    slot.kind = node->kind();
-    slot.parent = parent;
-    slot.depth = depth;
-    slot.flags = flags;
-    slot.weight = weight;
-    slot.estimator = estimator;
-    NodeInfo info;
-    info.name = node->name();
-    info.kind = node->kind();
-    info.parent = parent;
-    info.indexInParent = indexInParent;
-    info.depth = depth;
-    info.flags = flags;
-    info.weight = weight;
-    info.contracts = node->contracts();
-    if (parent >= 0) structure_[static_cast<std::size_t>(parent)].children.push_back(index);
-
-    auto* arbitrator = dynamic_cast<Arbitrator<Env, Cmd>*>(node);
-    if (node->isBehavior()) {
-      slot.behavior = dynamic_cast<Behavior<Env, Cmd>*>(node);
-      if (!slot.behavior) {
-        throw std::invalid_argument("arbiter: node '" + node->name() + "' has kind behavior but is no Behavior");
+  void build() {
+    auto described = describeWithNodes(*root_);
+    structure_ = std::move(described.structure);
+    const auto n = structure_.size();
+    slots_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto& info = structure_[i];
+      auto* node = described.nodes[i];
+      Slot& sl = slots_[i];
+      sl.node = node;
+      sl.kind = info.kind;
+      sl.parent = info.parent;
+      sl.depth = info.depth;
+      sl.flags = info.flags;
+      sl.weight = info.weight;
+      sl.hysteresis = info.hysteresis;
+      sl.minDwell = Time{info.minDwell};
+      sl.firstChild = static_cast<std::int32_t>(childIndex_.size());
+      sl.childCount = static_cast<std::int32_t>(info.children.size());
+      childIndex_.insert(childIndex_.end(), info.children.begin(), info.children.end());
+      if (node->isBehavior()) {
+        sl.behavior = dynamic_cast<Behavior<Env, Cmd>*>(node);
+        if (!sl.behavior) throw std::invalid_argument("arbiter: node '" + node->name() + "' has kind behavior but is no Behavior");
+        continue;
       }
-    } else if (!arbitrator) {
-      throw std::invalid_argument("arbiter: node '" + node->name() + "' has an arbitrator kind but is no Arbitrator");
-    }
-    if (auto* cost = dynamic_cast<CostArbitrator<Env, Cmd>*>(node)) {
-      slot.hysteresis = cost->settings().hysteresis;
-      slot.minDwell = cost->settings().minDwell;
-      info.hysteresis = slot.hysteresis;
-      info.minDwell = slot.minDwell.count();
-    }
-    if (auto* random = dynamic_cast<RandomArbitrator<Env, Cmd>*>(node)) info.seed = random->seed();
-    slots_.push_back(slot);
-    structure_.push_back(std::move(info));
-    if (!arbitrator) return;
-
-    arbitrator->freeze();
-    const auto& options = arbitrator->options();
-    // Children are laid out in childIndex_ before recursing, so each arbitrator's options are
-    // contiguous there.
-    const auto first = static_cast<std::int32_t>(childIndex_.size());
-    slots_[static_cast<std::size_t>(index)].firstChild = first;
-    slots_[static_cast<std::size_t>(index)].childCount = static_cast<std::int32_t>(options.size());
-    childIndex_.resize(childIndex_.size() + options.size(), -1);
-    const auto* cost = dynamic_cast<CostArbitrator<Env, Cmd>*>(node);
-    for (std::size_t k = 0; k < options.size(); ++k) {
-      const auto& option = options[k];
-      const CostEstimator<Env, Cmd>* est = nullptr;
-      if (cost) est = option.costEstimator ? &option.costEstimator : &cost->defaultEstimator();
-      childIndex_[static_cast<std::size_t>(first) + k] = static_cast<std::int32_t>(slots_.size());
-      flatten(option.node.get(), index, static_cast<std::int32_t>(k), option.flags, option.weight, est, depth + 1, seen);
+      auto* arbitrator = dynamic_cast<Arbitrator<Env, Cmd>*>(node);
+      if (!arbitrator) throw std::invalid_argument("arbiter: node '" + node->name() + "' has an arbitrator kind but is no Arbitrator");
+      arbitrator->freeze();
+      if (const auto* cost = dynamic_cast<const CostArbitrator<Env, Cmd>*>(node)) {
+        const auto& options = cost->options();
+        for (std::size_t k = 0; k < options.size(); ++k) {
+          const auto& own = options[k].costEstimator;
+          slots_[static_cast<std::size_t>(info.children[k])].estimator = own ? &own : &cost->defaultEstimator();
+        }
+      }
     }
   }
 
