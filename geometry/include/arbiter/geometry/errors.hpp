@@ -1,0 +1,41 @@
+#pragma once
+// Load errors. Loading collects every problem of a file as a LoadIssue (file, element kind and
+// id, what is wrong) instead of stopping at the first one; in strict mode (the default) any
+// error turns into one MapLoadError that lists them all, so a malformed file is never returned
+// half-loaded.
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "arbiter/geometry/types.hpp"
+
+namespace arbiter::geometry {
+
+struct LoadIssue {
+  enum class Severity { Error, Warning };
+  Severity severity = Severity::Error;
+  std::string file;
+  std::string element;    ///< element kind as in the file: "node", "way", "lanelet", "obstacle", ...
+  std::optional<Id> id;   ///< element id, if the element has one
+  std::string message;    ///< what is wrong, e.g. "left bound refers to missing way 42"
+  std::optional<long> line;  ///< line of the file, when known (XML syntax errors)
+
+  /// "file:line: error: lanelet 12: message"
+  std::string describe() const;
+};
+
+/// Thrown by the loaders in strict mode: what() is the first error and a count; issues() has all.
+class MapLoadError : public std::runtime_error {
+ public:
+  explicit MapLoadError(std::vector<LoadIssue> issues);
+  const std::vector<LoadIssue>& issues() const { return issues_; }
+
+ private:
+  std::vector<LoadIssue> issues_;
+};
+
+bool hasErrors(const std::vector<LoadIssue>& issues);
+
+}  // namespace arbiter::geometry

@@ -1,0 +1,561 @@
+#include <algorithm>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "arbiter/geometry/commonroad.hpp"
+#include "xml_util.hpp"
+
+namespace arbiter::geometry {
+
+namespace {
+
+using detail::parseNumber;
+
+/// CommonRoad lanelet types that cars may not use.
+bool commonRoadVehicleAccess(const std::string& type) {
+  return type != "sidewalk" && type != "crosswalk" && type != "bicycleLane" &&
+         type != "busLane" && type != "busStop";
+}
+
+/// Speed-limit signs of the countries in CommonRoad's sign catalogue; value in m/s.
+bool isSpeedLimitSign(std::string_view id) {
+  return id == "274" || id == "R2-1" || id == "ZAM274" || id == "DEU274";
+}
+
+class CommonRoadReader {
+ public:
+  CommonRoadReader(std::string file, const std::string& text, const LoadOptions& options,
+                   std::vector<LoadIssue>& issues)
+      : file_(std::move(file)), text_(text), options_(options), issues_(issues) {}
+
+  Scenario read() {
+    Scenario scenario;
+    scenario.file = file_;
+    pugi::xml_document doc;
+    const pugi::xml_parse_result parsed = doc.load_buffer(text_.data(), text_.size());
+    if (!parsed) {
+      issues_.push_back({LoadIssue::Severity::Error, file_, "", std::nullopt,
+                         std::string("not well-formed XML: ") + parsed.description(),
+                         detail::lineOfOffset(text_.data(), text_.size(), parsed.offset)});
+      return scenario;
+    }
+    const pugi::xml_node root = doc.child("commonRoad");
+    if (!root) {
+      fail(doc.first_child(), "", std::nullopt,
+           std::string("root element is <") + doc.first_child().name() + ">, expected <commonRoad>");
+      return scenario;
+    }
+    scenario.version = root.attribute("commonRoadVersion").value();
+    if (scenario.version != "2018b" && scenario.version != "2020a") {
+      fail(root, "commonRoad", std::nullopt,
+           "commonRoadVersion '" + scenario.version + "' is not supported (2018b or 2020a)");
+      return scenario;
+    }
+    scenario.benchmarkId = root.attribute("benchmarkID").value();
+    const auto dt = parseNumber<double>(root.attribute("timeStepSize").value());
+    if (!dt || *dt <= 0.0) {
+      fail(root, "commonRoad", std::nullopt,
+           std::string("timeStepSize '") + root.attribute("timeStepSize").value() +
+               "' is not a positive number");
+    } else {
+      scenario.timeStep = *dt;
+    }
+
+    // Ids first: every reference is checked against them, in any order of the file.
+    for (const pugi::xml_node n : root.children("lanelet")) {
+      if (auto id = idOf(n, "lanelet")) {
+        if (!laneletIds_.insert(*id).second) fail(n, "lanelet", *id, "duplicate id");
+      }
+    }
+    for (const pugi::xml_node n : root.children()) maxId_ = std::max(maxId_, idValue(n));
+
+    MapBuilder builder(file_, "commonroad " + scenario.version);
+    readSigns(root, builder);
+    for (const pugi::xml_node n : root.children("lanelet")) readLanelet(n, builder);
+    scenario.map = builder.build(/*inferRelations=*/false);
+
+    for (const pugi::xml_node n : root.children()) {
+      const std::string_view name = n.name();
+      if (name == "obstacle") {
+        // 2018b: one element for both kinds, told apart by <role>.
+        const std::string role = childText(n, "role");
+        if (role != "static" && role != "dynamic") {
+          fail(n, "obstacle", idOf(n, "obstacle"), "role '" + role + "' is not static or dynamic");
+          continue;
+        }
+        readObstacle(n, "obstacle", role == "dynamic", scenario);
+      } else if (name == "dynamicObstacle") {
+        readObstacle(n, "dynamicObstacle", true, scenario);
+      } else if (name == "staticObstacle") {
+        readObstacle(n, "staticObstacle", false, scenario);
+      } else if (name == "planningProblem") {
+        readPlanningProblem(n, scenario);
+      }
+    }
+    return scenario;
+  }
+
+ private:
+  std::optional<long> lineOf(const pugi::xml_node& node) const {
+    if (!node || node.offset_debug() < 0) return std::nullopt;
+    return detail::lineOfOffset(text_.data(), text_.size(), node.offset_debug());
+  }
+  void fail(const pugi::xml_node& node, std::string element, std::optional<Id> id,
+            std::string message) {
+    issues_.push_back({LoadIssue::Severity::Error, file_, std::move(element), id, std::move(message),
+                       lineOf(node)});
+  }
+  void warn(const pugi::xml_node& node, std::string element, std::optional<Id> id,
+            std::string message) {
+    issues_.push_back({LoadIssue::Severity::Warning, file_, std::move(element), id,
+                       std::move(message), lineOf(node)});
+  }
+
+  static Id idValue(const pugi::xml_node& n) {
+    return parseNumber<Id>(n.attribute("id").value()).value_or(0);
+  }
+  std::optional<Id> idOf(const pugi::xml_node& n, const char* element) {
+    const auto id = parseNumber<Id>(n.attribute("id").value());
+    if (!id) fail(n, element, std::nullopt, std::string("id '") + n.attribute("id").value() + "' is not an integer");
+    return id;
+  }
+  static std::string childText(const pugi::xml_node& n, const char* child) {
+    std::string text = n.child(child).text().get();
+    text.erase(0, text.find_first_not_of(" \t\r\n"));
+    text.erase(text.find_last_not_of(" \t\r\n") + 1);
+    return text;
+  }
+
+  /// <x>..</x><y>..</y> of a <point>.
+  std::optional<Point2> point(const pugi::xml_node& p, const char* element, Id id) {
+    const auto x = parseNumber<double>(p.child("x").text().get());
+    const auto y = parseNumber<double>(p.child("y").text().get());
+    if (!x || !y) {
+      fail(p, element, id, std::string("point has invalid coordinates x='") + p.child("x").text().get() +
+                               "' y='" + p.child("y").text().get() + "'");
+      return std::nullopt;
+    }
+    return Point2{*x, *y};
+  }
+
+  /// A value given as <exact> or as an interval; exact values give a zero-width interval.
+  std::optional<Interval> interval(const pugi::xml_node& n, const char* element, Id id,
+                                   const char* what) {
+    if (const pugi::xml_node exact = n.child("exact")) {
+      const auto v = parseNumber<double>(exact.text().get());
+      if (!v) {
+        fail(exact, element, id, std::string(what) + " '" + exact.text().get() + "' is not a number");
+        return std::nullopt;
+      }
+      return Interval{*v, *v};
+    }
+    const auto lo = parseNumber<double>(n.child("intervalStart").text().get());
+    const auto hi = parseNumber<double>(n.child("intervalEnd").text().get());
+    if (!lo || !hi || *lo > *hi) {
+      fail(n, element, id, std::string(what) + " has neither a number nor a valid interval");
+      return std::nullopt;
+    }
+    return Interval{*lo, *hi};
+  }
+
+  void readSigns(const pugi::xml_node& root, MapBuilder& builder) {
+    for (const pugi::xml_node n : root.children("trafficSign")) {
+      const auto id = idOf(n, "trafficSign");
+      if (!id) continue;
+      RegulatoryElement e;
+      e.id = *id;
+      e.kind = RegulatoryElement::Kind::TrafficSign;
+      for (const pugi::xml_node element : n.children("trafficSignElement")) {
+        const std::string signId = childText(element, "trafficSignID");
+        if (e.subtype.empty()) e.subtype = signId;
+        if (isSpeedLimitSign(signId)) {
+          const auto v = parseNumber<double>(childText(element, "additionalValue"));
+          if (!v || *v <= 0.0) {
+            fail(element, "trafficSign", *id, "speed limit sign " + signId + " has no valid value");
+          } else {
+            e.speedLimit = *v;
+          }
+        }
+      }
+      if (const pugi::xml_node p = n.child("position").child("point")) e.position = point(p, "trafficSign", *id);
+      signs_.emplace(*id, e.speedLimit);
+      builder.addRegulatoryElement(std::move(e));
+    }
+    for (const pugi::xml_node n : root.children("trafficLight")) {
+      const auto id = idOf(n, "trafficLight");
+      if (!id) continue;
+      RegulatoryElement e;
+      e.id = *id;
+      e.kind = RegulatoryElement::Kind::TrafficLight;
+      e.subtype = "traffic_light";
+      if (const pugi::xml_node p = n.child("position").child("point")) e.position = point(p, "trafficLight", *id);
+      lights_.insert(*id);
+      builder.addRegulatoryElement(std::move(e));
+    }
+  }
+
+  struct Bound {
+    Polyline polyline;
+    std::string marking;
+  };
+  std::optional<Bound> bound(const pugi::xml_node& lanelet, const char* which, Id id) {
+    const pugi::xml_node b = lanelet.child(which);
+    if (!b) {
+      fail(lanelet, "lanelet", id, std::string("has no <") + which + ">");
+      return std::nullopt;
+    }
+    std::vector<Point2> points;
+    for (const pugi::xml_node p : b.children("point")) {
+      const auto pt = point(p, "lanelet", id);
+      if (!pt) return std::nullopt;
+      points.push_back(*pt);
+    }
+    const std::size_t raw = points.size();
+    points = removeConsecutiveDuplicates(points);
+    if (points.size() < 2) {
+      fail(b, "lanelet", id, std::string(which) + " is too short: " + std::to_string(points.size()) +
+                                 " distinct point(s) of " + std::to_string(raw) + ", needs at least 2");
+      return std::nullopt;
+    }
+    return Bound{Polyline(std::move(points)), childText(b, "lineMarking")};
+  }
+
+  std::optional<Id> reference(const pugi::xml_node& n, Id lanelet, const char* what) {
+    const auto ref = parseNumber<Id>(n.attribute("ref").value());
+    if (!ref) {
+      fail(n, "lanelet", lanelet, std::string(what) + " reference '" + n.attribute("ref").value() + "' is not an id");
+      return std::nullopt;
+    }
+    if (!laneletIds_.count(*ref)) {
+      fail(n, "lanelet", lanelet, std::string(what) + " refers to unknown lanelet " + std::to_string(*ref));
+      return std::nullopt;
+    }
+    return ref;
+  }
+
+  void readLanelet(const pugi::xml_node& n, MapBuilder& builder) {
+    const auto id = parseNumber<Id>(n.attribute("id").value());
+    if (!id) return;  // reported with the ids
+    const std::size_t before = issues_.size();
+    auto left = bound(n, "leftBound", *id);
+    auto right = bound(n, "rightBound", *id);
+    std::vector<std::pair<Id, Id>> successors;
+    for (const pugi::xml_node s : n.children("successor")) {
+      if (auto ref = reference(s, *id, "successor")) successors.emplace_back(*id, *ref);
+    }
+    for (const pugi::xml_node p : n.children("predecessor")) {
+      if (auto ref = reference(p, *id, "predecessor")) successors.emplace_back(*ref, *id);
+    }
+    struct Adjacent {
+      MapBuilder::Side side;
+      Id to;
+      bool same;
+    };
+    std::vector<Adjacent> adjacent;
+    for (const auto& [tagName, side] : {std::pair{"adjacentLeft", MapBuilder::Side::Left},
+                                        std::pair{"adjacentRight", MapBuilder::Side::Right}}) {
+      const pugi::xml_node a = n.child(tagName);
+      if (!a) continue;
+      const auto ref = reference(a, *id, tagName);
+      const std::string dir = a.attribute("drivingDir").value();
+      if (dir != "same" && dir != "opposite") {
+        fail(a, "lanelet", *id, std::string(tagName) + " drivingDir '" + dir + "' is not same/opposite");
+        continue;
+      }
+      if (ref) adjacent.push_back({side, *ref, dir == "same"});
+    }
+    Lanelet l;
+    l.id = *id;
+    for (const pugi::xml_node t : n.children("laneletType")) {
+      const std::string type = t.text().get();
+      if (l.subtype.empty()) l.subtype = type;
+      if (!commonRoadVehicleAccess(type)) l.vehicleAccess = false;
+      if (type == "urban") l.location = "urban";
+    }
+    if (l.subtype.empty()) l.subtype = "unknown";  // 2018b has no lanelet types
+    std::optional<double> speed;
+    if (const pugi::xml_node s = n.child("speedLimit")) {  // 2018b
+      speed = parseNumber<double>(s.text().get());
+      if (!speed || *speed <= 0.0) fail(s, "lanelet", *id, std::string("speedLimit '") + s.text().get() + "' is not a positive number");
+    }
+    for (const pugi::xml_node s : n.children("trafficSignRef")) {
+      const auto ref = parseNumber<Id>(s.attribute("ref").value());
+      const auto it = ref ? signs_.find(*ref) : signs_.end();
+      if (it == signs_.end()) {
+        fail(s, "lanelet", *id, std::string("refers to unknown traffic sign ") + s.attribute("ref").value());
+        continue;
+      }
+      l.regulatoryElements.push_back(*ref);
+      if (!speed && it->second) speed = it->second;
+    }
+    for (const pugi::xml_node s : n.children("trafficLightRef")) {
+      const auto ref = parseNumber<Id>(s.attribute("ref").value());
+      if (!ref || !lights_.count(*ref)) {
+        fail(s, "lanelet", *id, std::string("refers to unknown traffic light ") + s.attribute("ref").value());
+        continue;
+      }
+      l.regulatoryElements.push_back(*ref);
+    }
+    if (hasErrors({issues_.begin() + static_cast<long>(before), issues_.end()})) return;
+
+    l.speedLimit = speed.value_or(options_.defaultSpeedLimit);
+    l.oneWay = true;
+    l.left = left->polyline;
+    l.right = right->polyline;
+    l.centre = centreline(l.left, l.right);
+    // CommonRoad bounds belong to their lanelet; give them line string ids of their own.
+    l.leftBoundId = ++maxId_;
+    l.rightBoundId = ++maxId_;
+    markings_[*id] = {left->marking, right->marking};
+    for (const auto& [b, boundId] : {std::pair{&*left, l.leftBoundId}, std::pair{&*right, l.rightBoundId}}) {
+      LineString line;
+      line.id = boundId;
+      line.polyline = b->polyline;
+      const bool dashed = b->marking == "dashed" || b->marking == "broad_dashed";
+      const bool solid = b->marking == "solid" || b->marking == "broad_solid";
+      line.type = b->marking.rfind("broad", 0) == 0 ? "line_thick" : dashed || solid ? "line_thin" : "unknown";
+      line.subtype = dashed ? "dashed" : solid ? "solid" : b->marking;
+      line.crossing = solid ? Crossing::None : Crossing::Both;
+      line.attributes["lanelet"] = std::to_string(*id);
+      builder.addLineString(std::move(line));
+    }
+    const bool access = l.vehicleAccess;
+    builder.addLanelet(std::move(l));
+    for (const auto& [from, to] : successors) builder.addSuccessor(from, to);
+    for (const Adjacent& a : adjacent) {
+      // CommonRoad has no lane-change rule of its own: a solid marking on our side forbids it.
+      const std::string& marking = a.side == MapBuilder::Side::Left ? markings_[*id].first : markings_[*id].second;
+      const bool solid = marking == "solid" || marking == "broad_solid";
+      builder.addNeighbour(*id, a.side, a.to, a.same, a.same && access && !solid);
+    }
+  }
+
+  std::optional<Shape> shape(const pugi::xml_node& n, const char* element, Id id) {
+    Shape s;
+    if (const pugi::xml_node r = n.child("rectangle")) {
+      s.kind = Shape::Kind::Rectangle;
+      const auto len = parseNumber<double>(r.child("length").text().get());
+      const auto wid = parseNumber<double>(r.child("width").text().get());
+      if (!len || !wid || *len <= 0.0 || *wid <= 0.0) {
+        fail(r, element, id, "rectangle needs a positive length and width");
+        return std::nullopt;
+      }
+      s.length = *len;
+      s.width = *wid;
+      if (const pugi::xml_node c = r.child("center")) {
+        auto p = point(c, element, id);
+        if (!p) return std::nullopt;
+        s.centre = *p;
+      }
+      s.orientation = parseNumber<double>(r.child("orientation").text().get()).value_or(0.0);
+      return s;
+    }
+    if (const pugi::xml_node c = n.child("circle")) {
+      s.kind = Shape::Kind::Circle;
+      const auto radius = parseNumber<double>(c.child("radius").text().get());
+      if (!radius || *radius <= 0.0) {
+        fail(c, element, id, "circle needs a positive radius");
+        return std::nullopt;
+      }
+      s.radius = *radius;
+      if (const pugi::xml_node centre = c.child("center")) {
+        auto p = point(centre, element, id);
+        if (!p) return std::nullopt;
+        s.centre = *p;
+      }
+      return s;
+    }
+    if (const pugi::xml_node poly = n.child("polygon")) {
+      s.kind = Shape::Kind::Polygon;
+      for (const pugi::xml_node p : poly.children("point")) {
+        auto pt = point(p, element, id);
+        if (!pt) return std::nullopt;
+        s.vertices.push_back(*pt);
+      }
+      if (s.vertices.size() < 3) {
+        fail(poly, element, id, "polygon needs at least 3 points");
+        return std::nullopt;
+      }
+      return s;
+    }
+    fail(n, element, id, "shape is not a rectangle, circle or polygon");
+    return std::nullopt;
+  }
+
+  /// An exact state: position point, orientation, time step; velocity and acceleration optional.
+  std::optional<ObstacleState> state(const pugi::xml_node& n, const char* element, Id id) {
+    ObstacleState s;
+    const pugi::xml_node p = n.child("position").child("point");
+    if (!p) {
+      fail(n, element, id, "state has no exact position point");
+      return std::nullopt;
+    }
+    const auto pos = point(p, element, id);
+    // Plain values instead of optionals: GCC 12 warns falsely about optional<Interval> here.
+    Interval time{-1.0, -2.0};
+    Interval yaw{0.0, -1.0};
+    if (n.child("time")) time = interval(n.child("time"), element, id, "time").value_or(time);
+    if (n.child("orientation")) {
+      yaw = interval(n.child("orientation"), element, id, "orientation").value_or(yaw);
+    }
+    if (!pos) return std::nullopt;
+    if (time.min != time.max || time.min < 0.0 || time.min != std::floor(time.min)) {
+      fail(n, element, id, "state has no exact integer time step");
+      return std::nullopt;
+    }
+    if (yaw.min > yaw.max) {
+      fail(n, element, id, "state has no exact orientation");
+      return std::nullopt;
+    }
+    s.position = *pos;
+    s.timeStep = static_cast<int>(time.min);
+    s.orientation = yaw.min;
+    if (n.child("velocity")) {
+      const auto v = interval(n.child("velocity"), element, id, "velocity");
+      if (!v) return std::nullopt;
+      s.velocity = v->min;
+    }
+    if (n.child("acceleration")) {
+      const auto a = interval(n.child("acceleration"), element, id, "acceleration");
+      if (!a) return std::nullopt;
+      s.acceleration = a->min;
+    }
+    return s;
+  }
+
+  void readObstacle(const pugi::xml_node& n, const char* element, bool dynamic, Scenario& scenario) {
+    const auto id = idOf(n, element);
+    if (!id) return;
+    Obstacle o;
+    o.id = *id;
+    o.dynamic = dynamic;
+    o.type = childText(n, "type");
+    const pugi::xml_node shapeNode = n.child("shape");
+    if (!shapeNode) {
+      fail(n, element, *id, "has no <shape>");
+      return;
+    }
+    auto s = shape(shapeNode, element, *id);
+    if (!n.child("initialState")) {
+      fail(n, element, *id, "has no <initialState>");
+      return;
+    }
+    auto initial = state(n.child("initialState"), element, *id);
+    if (!s || !initial) return;
+    o.shape = *s;
+    o.initial = *initial;
+    int last = o.initial.timeStep;
+    for (const pugi::xml_node st : n.child("trajectory").children("state")) {
+      auto recorded = state(st, element, *id);
+      if (!recorded) return;
+      if (recorded->timeStep <= last) {
+        fail(st, element, *id, "trajectory time step " + std::to_string(recorded->timeStep) +
+                                   " does not increase (previous " + std::to_string(last) + ")");
+        return;
+      }
+      last = recorded->timeStep;
+      o.trajectory.push_back(*recorded);
+    }
+    if (dynamic && o.trajectory.empty() && !n.child("occupancySet")) {
+      warn(n, element, *id, "dynamic obstacle has no trajectory; it is predicted to stand still");
+    }
+    scenario.obstacles.push_back(std::move(o));
+  }
+
+  void readPlanningProblem(const pugi::xml_node& n, Scenario& scenario) {
+    const auto id = idOf(n, "planningProblem");
+    if (!id) return;
+    PlanningProblem problem;
+    problem.id = *id;
+    const pugi::xml_node init = n.child("initialState");
+    if (!init) {
+      fail(n, "planningProblem", *id, "has no <initialState>");
+      return;
+    }
+    auto initial = state(init, "planningProblem", *id);
+    if (!initial) return;
+    problem.initial = *initial;
+    bool ok = true;
+    for (const pugi::xml_node g : n.children("goalState")) {
+      GoalState goal;
+      if (const pugi::xml_node t = g.child("time")) {
+        goal.timeStep = interval(t, "planningProblem", *id, "goal time");
+        ok = ok && goal.timeStep.has_value();
+      }
+      if (const pugi::xml_node v = g.child("velocity")) {
+        goal.velocity = interval(v, "planningProblem", *id, "goal velocity");
+        ok = ok && goal.velocity.has_value();
+      }
+      if (const pugi::xml_node o = g.child("orientation")) {
+        goal.orientation = interval(o, "planningProblem", *id, "goal orientation");
+        ok = ok && goal.orientation.has_value();
+      }
+      if (const pugi::xml_node pos = g.child("position")) {
+        for (const pugi::xml_node l : pos.children("lanelet")) {
+          const auto ref = parseNumber<Id>(l.attribute("ref").value());
+          if (!ref || !laneletIds_.count(*ref)) {
+            fail(l, "planningProblem", *id, std::string("goal refers to unknown lanelet ") + l.attribute("ref").value());
+            ok = false;
+            continue;
+          }
+          goal.lanelets.push_back(*ref);
+        }
+        for (const pugi::xml_node c : pos.children()) {
+          const std::string_view name = c.name();
+          if (name != "rectangle" && name != "circle" && name != "polygon") continue;
+          // shape() looks for its child by name, so give it this one shape alone.
+          pugi::xml_document one;
+          one.append_copy(c);
+          auto s = shape(one, "planningProblem", *id);
+          if (!s) {
+            ok = false;
+            continue;
+          }
+          goal.areas.push_back(*s);
+        }
+      }
+      problem.goals.push_back(std::move(goal));
+    }
+    if (problem.goals.empty()) {
+      fail(n, "planningProblem", *id, "has no <goalState>");
+      return;
+    }
+    if (ok) scenario.planningProblems.push_back(std::move(problem));
+  }
+
+  std::string file_;
+  const std::string& text_;
+  const LoadOptions& options_;
+  std::vector<LoadIssue>& issues_;
+  std::unordered_set<Id> laneletIds_;
+  std::unordered_map<Id, std::optional<double>> signs_;
+  std::unordered_set<Id> lights_;
+  std::unordered_map<Id, std::pair<std::string, std::string>> markings_;
+  Id maxId_ = 0;
+};
+
+}  // namespace
+
+Scenario loadCommonRoad(const std::filesystem::path& path, const LoadOptions& options) {
+  std::vector<LoadIssue> issues;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    issues.push_back({LoadIssue::Severity::Error, path.string(), "", std::nullopt,
+                      "cannot open the file", std::nullopt});
+    throw MapLoadError(std::move(issues));
+  }
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  Scenario scenario = CommonRoadReader(path.string(), text, options, issues).read();
+  if (hasErrors(issues) && (options.strict || scenario.version.empty())) {
+    throw MapLoadError(std::move(issues));
+  }
+  scenario.issues = std::move(issues);
+  return scenario;
+}
+
+}  // namespace arbiter::geometry

@@ -1,0 +1,348 @@
+// Loaders on real data (counts of ../shared/data/README.md), on the handmade map and on the
+// corpus of broken files, each of which must give one clear error naming file, element and id.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+#include "arbiter/geometry/commonroad.hpp"
+#include "arbiter/geometry/lanelet2.hpp"
+#include "arbiter/geometry/load.hpp"
+#include "test_support.hpp"
+
+namespace arbiter::geometry {
+namespace {
+
+/// Test name from a file name: "cr_bad_version.xml" -> "cr_bad_version_xml".
+template <typename Case>
+std::string fileTestName(const ::testing::TestParamInfo<Case>& info) {
+  std::string name = info.param.file;
+  for (char& c : name) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  }
+  return name;
+}
+
+using test::corpus;
+using test::sharedData;
+
+std::size_t count(const std::map<std::string, std::size_t>& m, const std::string& key) {
+  const auto it = m.find(key);
+  return it == m.end() ? 0 : it->second;
+}
+
+TEST(geometry_Lanelet2, ExampleMapHasTheCountsOfTheDataReadme) {
+  const auto path = sharedData("lanelet2/mapping_example.osm");
+  ARBITER_REQUIRE_DATA(path);
+  std::vector<LoadIssue> issues;
+  const osm::File raw = osm::parse(path, issues);
+  EXPECT_FALSE(hasErrors(issues));
+  EXPECT_EQ(raw.nodes.size(), 2258u);
+  // One way is marked action='delete' (a JOSM edit) and is skipped, as Lanelet2 does.
+  EXPECT_EQ(raw.ways.size() + raw.deleted, 1141u);
+  EXPECT_EQ(raw.deleted, 1u);
+  EXPECT_EQ(raw.relations.size(), 456u);
+
+  const UtmProjector projector(kLanelet2ExampleOrigin);
+  const MapLoadResult result = buildLanelet2Map(raw, projector);
+  const LaneletMap& map = result.map;
+  EXPECT_FALSE(hasErrors(result.issues));
+  LoadedMap loaded;
+  loaded.lanelet2 = loadLanelet2(path, projector).map;
+  const MapSummary s = summarize(loaded);
+  EXPECT_EQ(s.lanelets, 371u);
+  EXPECT_EQ(count(s.laneletsBySubtype, "road"), 337u);
+  EXPECT_EQ(count(s.laneletsBySubtype, "bicycle_lane"), 14u);
+  EXPECT_EQ(count(s.laneletsBySubtype, "crosswalk"), 8u);
+  EXPECT_EQ(count(s.laneletsBySubtype, "highway"), 8u);
+  EXPECT_EQ(count(s.laneletsBySubtype, "rail"), 2u);
+  EXPECT_EQ(count(s.laneletsBySubtype, "walkway"), 2u);
+  EXPECT_EQ(s.regulatoryElements, 9u);
+  EXPECT_EQ(count(s.regulatoryElementsByKind, "traffic_light"), 6u);
+  EXPECT_EQ(count(s.regulatoryElementsByKind, "right_of_way"), 2u);
+  EXPECT_EQ(count(s.regulatoryElementsByKind, "speed_limit"), 1u);
+  EXPECT_EQ(s.areas, 76u);
+  EXPECT_EQ(count(s.areasBySubtype, "parking"), 19u);
+  EXPECT_EQ(count(s.areasBySubtype, "vegetation"), 25u);
+  EXPECT_EQ(count(s.areasBySubtype, "walkway"), 19u);
+  EXPECT_EQ(count(s.areasBySubtype, "traffic_island"), 5u);
+  EXPECT_EQ(count(s.areasBySubtype, "building"), 3u);
+  EXPECT_EQ(count(s.areasBySubtype, "exit"), 3u);
+  EXPECT_EQ(count(s.areasBySubtype, "keepout"), 2u);
+
+  // Projected extent of the lanelets as with Lanelet2's UTM projector at origin 49, 8.4
+  // (README: x 944-4305, y 185-1226); areas reach a little further west.
+  BoundingBox box;
+  for (const Lanelet& l : map.lanelets()) {
+    box.extend(l.left.bounds());
+    box.extend(l.right.bounds());
+  }
+  EXPECT_NEAR(box.min.x, 944.3, 0.5);
+  EXPECT_NEAR(box.max.x, 4304.6, 0.5);
+  EXPECT_NEAR(box.min.y, 185.2, 0.5);
+  EXPECT_NEAR(box.max.y, 1226.3, 0.5);
+  EXPECT_LE(map.bounds().min.x, box.min.x);
+}
+
+TEST(geometry_Lanelet2, ReorientsAboutHalfOfTheLeftBounds) {
+  const auto path = sharedData("lanelet2/mapping_example.osm");
+  ARBITER_REQUIRE_DATA(path);
+  const LaneletMap map = loadLanelet2(path, UtmProjector()).map;
+  std::size_t inverted = 0;
+  for (const Lanelet& l : map.lanelets()) {
+    inverted += l.leftInverted ? 1 : 0;
+    // After re-orientation the bounds' ends pair up straight, not crosswise.
+    const double straight = distance(l.left.front(), l.right.front()) + distance(l.left.back(), l.right.back());
+    const double crossed = distance(l.left.front(), l.right.back()) + distance(l.left.back(), l.right.front());
+    EXPECT_LE(straight, crossed) << "lanelet " << l.id;
+    EXPECT_GE(l.speedLimit, 49.0 / 3.6) << "lanelet " << l.id;
+  }
+  EXPECT_GT(inverted, 371u / 4);
+  EXPECT_LT(inverted, 371u * 3 / 4);
+}
+
+TEST(geometry_Lanelet2, KeepsSixtyFourBitIds) {
+  const auto path = sharedData("lanelet2/mapping_example.osm");
+  ARBITER_REQUIRE_DATA(path);
+  const LaneletMap map = loadLanelet2(path, UtmProjector()).map;
+  const auto maxId = std::max_element(map.points().begin(), map.points().end(),
+                                      [](const MapPoint& a, const MapPoint& b) { return a.id < b.id; });
+  EXPECT_EQ(maxId->id, 9205694161876915621);
+  EXPECT_NE(map.lanelet(9178926741377113721), nullptr);
+}
+
+TEST(geometry_Lanelet2, ExampleMapHasRoutableRelations) {
+  const auto path = sharedData("lanelet2/mapping_example.osm");
+  ARBITER_REQUIRE_DATA(path);
+  const LaneletMap map = loadLanelet2(path, UtmProjector()).map;
+  std::size_t withSuccessor = 0;
+  std::size_t laneChanges = 0;
+  for (const DirectedLanelet& d : map.directedLanelets()) {
+    if (!d.lanelet->vehicleAccess) continue;
+    withSuccessor += d.successors.empty() ? 0 : 1;
+    laneChanges += d.leftNeighbour && d.leftNeighbour->laneChangeAllowed ? 1 : 0;
+    laneChanges += d.rightNeighbour && d.rightNeighbour->laneChangeAllowed ? 1 : 0;
+  }
+  EXPECT_GT(withSuccessor, 300u);
+  EXPECT_GT(laneChanges, 20u);
+}
+
+TEST(geometry_Lanelet2, HandmadeMapRelations) {
+  const LaneletMap map =
+      loadLanelet2(corpus("two_lanes.osm"), UtmProjector({49.0005, 8.4005})).map;
+  ASSERT_EQ(map.lanelets().size(), 8u);
+  ASSERT_EQ(map.areas().size(), 1u);
+  EXPECT_EQ(map.areas().front().subtype, "parking");
+  // Coordinates are local metres from the projector's origin.
+  const Lanelet& r0 = map.laneletAt(1000);
+  EXPECT_NEAR(r0.right.front().x, 0.0, 0.05);
+  EXPECT_NEAR(r0.right.front().y, 0.0, 0.05);
+  EXPECT_NEAR(r0.right.back().x, 50.0, 0.5);  // UTM scale differs slightly from the generator
+  EXPECT_NEAR(r0.centre.length(), 50.0, 0.5);
+  // The middle left curb is stored reversed and comes out re-oriented.
+  const Lanelet& l1 = map.laneletAt(1011);
+  EXPECT_TRUE(l1.leftInverted);
+  EXPECT_LT(l1.left.front().x, l1.left.back().x);
+  EXPECT_NEAR(map.laneletAt(1010).speedLimit, 30.0 / 3.6, 1e-9);  // speed limit element
+  EXPECT_NEAR(r0.speedLimit, 50.0 / 3.6, 1e-9);                   // German urban default
+
+  const DirectedLanelet& d0 = map.directedAt({1000, false});
+  ASSERT_EQ(d0.successors.size(), 1u);
+  EXPECT_EQ(d0.successors.front().id, 1001);
+  ASSERT_TRUE(d0.leftNeighbour);
+  EXPECT_EQ(d0.leftNeighbour->lanelet.id, 1010);
+  EXPECT_TRUE(d0.leftNeighbour->laneChangeAllowed);  // dashed
+  EXPECT_FALSE(d0.rightNeighbour);
+  const DirectedLanelet& d2 = map.directedAt({1002, false});
+  ASSERT_TRUE(d2.leftNeighbour);
+  EXPECT_FALSE(d2.leftNeighbour->laneChangeAllowed);  // solid
+  // Successor across the reversed way, by shared node ids.
+  ASSERT_EQ(map.directedAt({1010, false}).successors.size(), 1u);
+  EXPECT_EQ(map.directedAt({1010, false}).successors.front().id, 1011);
+  // The two-way lanelet is drivable both ways; one-way lanelets only forward.
+  EXPECT_NE(map.directed({1020, true}), nullptr);
+  EXPECT_EQ(map.directed({1000, true}), nullptr);
+  ASSERT_EQ(map.directedAt({1002, false}).successors.size(), 1u);
+  EXPECT_EQ(map.directedAt({1002, false}).successors.front(), (LaneletRef{1020, false}));
+  EXPECT_FALSE(map.laneletAt(1030).vehicleAccess);
+}
+
+// --- CommonRoad -------------------------------------------------------------------------------
+
+struct CommonRoadCase {
+  const char* file;
+  const char* version;
+  std::size_t lanelets;
+  std::size_t dynamicObstacles;
+  std::size_t planningProblems;
+  std::size_t trafficLights;
+  std::size_t trafficSigns;
+};
+
+class geometry_CommonRoad : public ::testing::TestWithParam<CommonRoadCase> {};
+
+TEST_P(geometry_CommonRoad, RealScenarioHasTheCountsOfTheDataReadme) {
+  const CommonRoadCase& c = GetParam();
+  const auto path = sharedData(std::string("commonroad/") + c.file);
+  ARBITER_REQUIRE_DATA(path);
+  const Scenario s = loadCommonRoad(path);
+  EXPECT_EQ(s.version, c.version);
+  EXPECT_DOUBLE_EQ(s.timeStep, 0.1);
+  EXPECT_EQ(s.map.lanelets().size(), c.lanelets);
+  const auto dynamic = std::count_if(s.obstacles.begin(), s.obstacles.end(),
+                                     [](const Obstacle& o) { return o.dynamic; });
+  EXPECT_EQ(static_cast<std::size_t>(dynamic), c.dynamicObstacles);
+  EXPECT_EQ(s.planningProblems.size(), c.planningProblems);
+  std::size_t lights = 0;
+  std::size_t signs = 0;
+  for (const RegulatoryElement& r : s.map.regulatoryElements()) {
+    lights += r.kind == RegulatoryElement::Kind::TrafficLight ? 1 : 0;
+    signs += r.kind == RegulatoryElement::Kind::TrafficSign ? 1 : 0;
+  }
+  EXPECT_EQ(lights, c.trafficLights);
+  EXPECT_EQ(signs, c.trafficSigns);
+  for (const Obstacle& o : s.obstacles) {
+    EXPECT_FALSE(o.trajectory.empty()) << "obstacle " << o.id;
+    EXPECT_GT(o.shape.length, 0.0);
+  }
+  for (const Lanelet& l : s.map.lanelets()) {
+    // Duplicate consecutive points are gone.
+    for (std::size_t i = 1; i < l.left.size(); ++i) EXPECT_GT(distance(l.left[i - 1], l.left[i]), 0.0);
+    for (std::size_t i = 1; i < l.right.size(); ++i) EXPECT_GT(distance(l.right[i - 1], l.right[i]), 0.0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    RealData, geometry_CommonRoad,
+    ::testing::Values(CommonRoadCase{"USA_US101-3_3_T-1.xml", "2018b", 12, 12, 1, 0, 0},
+                      CommonRoadCase{"USA_Peach-4_8_T-1.xml", "2020a", 79, 9, 1, 4, 79},
+                      CommonRoadCase{"FRA_Anglet-1_1_T-1.xml", "2020a", 20, 8, 1, 0, 2}),
+    fileTestName<CommonRoadCase>);
+
+TEST(geometry_CommonRoadDetails, HighwayLaneChangesAndGoal) {
+  const auto path = sharedData("commonroad/USA_US101-3_3_T-1.xml");
+  ARBITER_REQUIRE_DATA(path);
+  const Scenario s = loadCommonRoad(path);
+  const DirectedLanelet& d = s.map.directedAt({31, false});
+  ASSERT_TRUE(d.rightNeighbour);
+  EXPECT_EQ(d.rightNeighbour->lanelet.id, 33);
+  EXPECT_TRUE(d.rightNeighbour->laneChangeAllowed);
+  EXPECT_EQ(d.successors.front().id, 29);
+  ASSERT_EQ(s.planningProblems.size(), 1u);
+  const PlanningProblem& p = s.planningProblems.front();
+  EXPECT_EQ(p.id, 396);
+  ASSERT_EQ(p.goals.size(), 1u);
+  EXPECT_EQ(p.goals.front().lanelets, std::vector<Id>{31});
+  ASSERT_TRUE(p.goals.front().timeStep);
+  EXPECT_DOUBLE_EQ(p.goals.front().timeStep->min, 30.0);
+  EXPECT_NEAR(p.initial.velocity, 9.65, 1e-9);
+}
+
+TEST(geometry_CommonRoadDetails, SpeedLimitsFromSigns) {
+  const auto path = sharedData("commonroad/USA_Peach-4_8_T-1.xml");
+  ARBITER_REQUIRE_DATA(path);
+  const Scenario s = loadCommonRoad(path);
+  EXPECT_NEAR(s.map.laneletAt(43349).speedLimit, 15.6464, 1e-6);
+}
+
+// --- Broken files -----------------------------------------------------------------------------
+
+struct BrokenCase {
+  const char* file;
+  const char* element;  ///< expected element kind of the first error ("" for the file itself)
+  std::optional<Id> id;
+  const char* problem;  ///< substring of the message
+};
+
+class geometry_BrokenFile : public ::testing::TestWithParam<BrokenCase> {};
+
+TEST_P(geometry_BrokenFile, GivesOneClearError) {
+  const BrokenCase& c = GetParam();
+  const auto path = corpus(std::string("broken/") + c.file);
+  try {
+    (void)loadMap(path, UtmProjector());
+    FAIL() << c.file << " loaded without error";
+  } catch (const MapLoadError& e) {
+    const auto& issues = e.issues();
+    const auto first = std::find_if(issues.begin(), issues.end(), [](const LoadIssue& i) {
+      return i.severity == LoadIssue::Severity::Error;
+    });
+    ASSERT_NE(first, issues.end());
+    EXPECT_EQ(first->file, path.string());
+    EXPECT_EQ(first->element, c.element) << e.what();
+    EXPECT_EQ(first->id, c.id) << e.what();
+    EXPECT_NE(first->message.find(c.problem), std::string::npos) << e.what();
+    // The exception's message names the file, the element and the problem.
+    const std::string what = e.what();
+    EXPECT_NE(what.find(c.file), std::string::npos) << what;
+    EXPECT_NE(what.find(c.problem), std::string::npos) << what;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Corpus, geometry_BrokenFile,
+    ::testing::Values(
+        BrokenCase{"truncated.osm", "", std::nullopt, "not well-formed XML"},
+        BrokenCase{"missing_node.osm", "way", 10, "refers to missing node 99"},
+        BrokenCase{"short_bound.osm", "lanelet", 100, "too short"},
+        BrokenCase{"missing_bound.osm", "lanelet", 100, "has no right bound"},
+        BrokenCase{"unknown_regulatory_element.osm", "lanelet", 100,
+                   "missing regulatory element 500"},
+        BrokenCase{"bad_coordinates.osm", "node", 2, "invalid coordinates"},
+        BrokenCase{"duplicate_id.osm", "node", 1, "duplicate id"},
+        BrokenCase{"open_area.osm", "area", 200, "ring is not closed"},
+        BrokenCase{"huge_id.osm", "node", std::nullopt, "not a 64-bit integer"},
+        BrokenCase{"wrong_root.xml", "", std::nullopt, "neither <osm>"},
+        BrokenCase{"cr_unknown_successor.xml", "lanelet", 1, "unknown lanelet 9"},
+        BrokenCase{"cr_short_bound.xml", "lanelet", 1, "too short"},
+        BrokenCase{"cr_bad_version.xml", "commonRoad", std::nullopt, "2017a"},
+        BrokenCase{"cr_bad_number.xml", "lanelet", 1, "invalid coordinates"},
+        BrokenCase{"cr_obstacle_and_goal.xml", "dynamicObstacle", 7, "has no <shape>"},
+        BrokenCase{"no_such_file.osm", "", std::nullopt, "cannot open"}),
+    fileTestName<BrokenCase>);
+
+TEST(geometry_BrokenFileDetails, AllErrorsAreCollected) {
+  try {
+    (void)loadMap(corpus("broken/missing_bound.osm"), UtmProjector());
+    FAIL();
+  } catch (const MapLoadError& e) {
+    ASSERT_EQ(e.issues().size(), 2u);
+    EXPECT_EQ(e.issues()[1].id, 101);
+    EXPECT_NE(e.issues()[1].message.find("missing way 77"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("and 1 more"), std::string::npos);
+  }
+  try {
+    (void)loadCommonRoad(corpus("broken/cr_obstacle_and_goal.xml"));
+    FAIL();
+  } catch (const MapLoadError& e) {
+    ASSERT_EQ(e.issues().size(), 2u);
+    EXPECT_EQ(e.issues()[1].element, "planningProblem");
+    EXPECT_NE(e.issues()[1].message.find("unknown lanelet 5"), std::string::npos);
+  }
+}
+
+TEST(geometry_BrokenFileDetails, LenientModeReturnsTheIssuesAndLeavesBrokenElementsOut) {
+  LoadOptions lenient;
+  lenient.strict = false;
+  const MapLoadResult r =
+      loadLanelet2(corpus("broken/missing_node.osm"), UtmProjector(), lenient);
+  EXPECT_TRUE(r.map.lanelets().empty());
+  ASSERT_EQ(r.issues.size(), 2u);  // the way and the lanelet that uses it
+  EXPECT_EQ(r.issues[1].element, "lanelet");
+  EXPECT_NE(r.issues[1].message.find("could not be loaded"), std::string::npos);
+}
+
+TEST(geometry_BrokenFileDetails, SyntaxErrorsNameTheLine) {
+  try {
+    (void)loadLanelet2(corpus("broken/truncated.osm"), UtmProjector());
+    FAIL();
+  } catch (const MapLoadError& e) {
+    ASSERT_TRUE(e.issues().front().line);
+    EXPECT_EQ(*e.issues().front().line, 5);
+  }
+}
+
+}  // namespace
+}  // namespace arbiter::geometry
