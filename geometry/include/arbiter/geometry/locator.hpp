@@ -1,0 +1,56 @@
+#pragma once
+// Lanelet polygons and ego localization. Each lanelet becomes a polygon (left bound, then the
+// right bound backwards) held by CGAL inside geometry/src; a uniform grid over the lanelets'
+// bounding boxes is the spatial index. Answers: which lanelets contain a point, whether a
+// whole footprint (oriented box) lies inside a lanelet or a sequence of lanelets, and which
+// directed lanelet the ego is on given its pose (heading-aligned, route lanelets preferred).
+
+#include <memory>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "arbiter/geometry/map.hpp"
+#include "arbiter/geometry/routing.hpp"
+#include "arbiter/geometry/types.hpp"
+
+namespace arbiter::geometry {
+
+struct LocatorOptions {
+  double cellSize = 25.0;  ///< grid cell edge in metres
+  bool vehicleLaneletsOnly = false;
+};
+
+class LaneletLocator {
+ public:
+  explicit LaneletLocator(const LaneletMap& map, LocatorOptions options = {});
+  ~LaneletLocator();
+  LaneletLocator(LaneletLocator&&) noexcept;
+  LaneletLocator& operator=(LaneletLocator&&) noexcept;
+
+  /// Lanelets whose polygon contains p (boundary included), in map order.
+  std::vector<Id> containing(Point2 p) const;
+  bool contains(Id lanelet, Point2 p) const;
+  /// The whole box lies inside the lanelet's polygon (corners inside, no edge crossing a bound).
+  bool containsFootprint(Id lanelet, const OrientedBox& box) const;
+  /// The whole box lies inside the union of the given lanelets (e.g. a lane of consecutive
+  /// lanelets): checked on points along the box outline every `spacing` metres plus its corners.
+  bool containsFootprint(std::span<const Id> lanelets, const OrientedBox& box,
+                         double spacing = 0.2) const;
+
+  /// The directed lanelet under the pose whose direction is closest to the yaw (within
+  /// maxHeadingError); lanelets of route win over others. nullopt if none matches.
+  std::optional<LaneletRef> locate(const Pose2& pose, const Route* route = nullptr,
+                                   double maxHeadingError = 1.0) const;
+  /// Drivable lanelet nearest to p (for points slightly off the map), with its distance.
+  std::optional<std::pair<LaneletRef, double>> nearest(Point2 p, double maxDistance = 10.0) const;
+
+  /// Polygon validity after removing duplicate points: false if it self-intersects.
+  bool isSimple(Id lanelet) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace arbiter::geometry

@@ -1,0 +1,227 @@
+// The one translation unit of arbiter that includes CGAL (LGPL packages only: the kernel,
+// Polygon_2 and its 2-D predicates), so its heavy headers and -frounding-math stay here.
+
+#include "arbiter/geometry/locator.hpp"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+#include <unordered_map>
+
+namespace arbiter::geometry {
+
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using CgalPoint = Kernel::Point_2;
+using Polygon = CGAL::Polygon_2<Kernel>;
+
+CgalPoint toCgal(Point2 p) { return {p.x, p.y}; }
+
+/// Segments ab and cd cross at a point inside both (exact orientation predicates; touching at an
+/// end point or overlapping collinearly does not count as crossing).
+bool properlyCross(const CgalPoint& a, const CgalPoint& b, const CgalPoint& c, const CgalPoint& d) {
+  const auto o1 = CGAL::orientation(a, b, c);
+  const auto o2 = CGAL::orientation(a, b, d);
+  const auto o3 = CGAL::orientation(c, d, a);
+  const auto o4 = CGAL::orientation(c, d, b);
+  return o1 != CGAL::COLLINEAR && o2 != CGAL::COLLINEAR && o3 != CGAL::COLLINEAR &&
+         o4 != CGAL::COLLINEAR && o1 != o2 && o3 != o4;
+}
+
+struct Entry {
+  Id id = 0;
+  const Lanelet* lanelet = nullptr;
+  Polygon polygon;
+  BoundingBox box;
+};
+
+}  // namespace
+
+struct LaneletLocator::Impl {
+  const LaneletMap* map = nullptr;
+  LocatorOptions options;
+  std::vector<Entry> entries;
+  std::unordered_map<Id, std::size_t> byId;
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;
+
+  std::int64_t cellKey(long cx, long cy) const {
+    return (static_cast<std::int64_t>(cx) << 32) ^ static_cast<std::int64_t>(static_cast<std::uint32_t>(cy));
+  }
+  long cell(double v) const { return static_cast<long>(std::floor(v / options.cellSize)); }
+
+  template <typename F>
+  void forCandidates(const BoundingBox& query, F&& f) const {
+    std::vector<std::size_t> seen;
+    for (long cx = cell(query.min.x); cx <= cell(query.max.x); ++cx) {
+      for (long cy = cell(query.min.y); cy <= cell(query.max.y); ++cy) {
+        const auto it = grid.find(cellKey(cx, cy));
+        if (it == grid.end()) continue;
+        for (std::size_t i : it->second) {
+          if (!entries[i].box.intersects(query)) continue;
+          if (std::find(seen.begin(), seen.end(), i) != seen.end()) continue;
+          seen.push_back(i);
+          f(entries[i]);
+        }
+      }
+    }
+  }
+
+  static bool inside(const Entry& e, Point2 p) {
+    if (!e.box.contains(p)) return false;
+    return e.polygon.bounded_side(toCgal(p)) != CGAL::ON_UNBOUNDED_SIDE;
+  }
+
+  static bool footprintInside(const Entry& e, const OrientedBox& box) {
+    const auto corners = box.corners();
+    for (const Point2& c : corners) {
+      if (!inside(e, c)) return false;
+    }
+    // A concave bound may still reach into the box between corners: no box edge may cross one.
+    for (std::size_t i = 0; i < 4; ++i) {
+      const CgalPoint a = toCgal(corners[i]);
+      const CgalPoint b = toCgal(corners[(i + 1) % 4]);
+      for (auto edge = e.polygon.edges_begin(); edge != e.polygon.edges_end(); ++edge) {
+        if (properlyCross(a, b, edge->source(), edge->target())) return false;
+      }
+    }
+    return true;
+  }
+};
+
+LaneletLocator::LaneletLocator(const LaneletMap& map, LocatorOptions options)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->map = &map;
+  impl_->options = options;
+  for (const Lanelet& l : map.lanelets()) {
+    if (options.vehicleLaneletsOnly && !l.vehicleAccess) continue;
+    std::vector<Point2> ring = l.left.points();
+    ring.insert(ring.end(), l.right.points().rbegin(), l.right.points().rend());
+    // Duplicate vertices make a polygon non-simple; shared end points are common in maps.
+    ring = removeConsecutiveDuplicates(ring);
+    while (ring.size() > 1 && distance(ring.front(), ring.back()) <= 1e-6) ring.pop_back();
+    if (ring.size() < 3) continue;
+    Entry e;
+    e.id = l.id;
+    e.lanelet = &l;
+    for (const Point2& p : ring) {
+      e.polygon.push_back(toCgal(p));
+      e.box.extend(p);
+    }
+    impl_->byId.emplace(l.id, impl_->entries.size());
+    const std::size_t index = impl_->entries.size();
+    for (long cx = impl_->cell(e.box.min.x); cx <= impl_->cell(e.box.max.x); ++cx) {
+      for (long cy = impl_->cell(e.box.min.y); cy <= impl_->cell(e.box.max.y); ++cy) {
+        impl_->grid[impl_->cellKey(cx, cy)].push_back(index);
+      }
+    }
+    impl_->entries.push_back(std::move(e));
+  }
+}
+
+LaneletLocator::~LaneletLocator() = default;
+LaneletLocator::LaneletLocator(LaneletLocator&&) noexcept = default;
+LaneletLocator& LaneletLocator::operator=(LaneletLocator&&) noexcept = default;
+
+std::vector<Id> LaneletLocator::containing(Point2 p) const {
+  std::vector<std::size_t> hits;
+  impl_->forCandidates(BoundingBox{p, p}, [&](const Entry& e) {
+    if (Impl::inside(e, p)) hits.push_back(static_cast<std::size_t>(&e - impl_->entries.data()));
+  });
+  std::sort(hits.begin(), hits.end());
+  std::vector<Id> ids;
+  for (std::size_t i : hits) ids.push_back(impl_->entries[i].id);
+  return ids;
+}
+
+bool LaneletLocator::contains(Id lanelet, Point2 p) const {
+  const auto it = impl_->byId.find(lanelet);
+  return it != impl_->byId.end() && Impl::inside(impl_->entries[it->second], p);
+}
+
+bool LaneletLocator::containsFootprint(Id lanelet, const OrientedBox& box) const {
+  const auto it = impl_->byId.find(lanelet);
+  return it != impl_->byId.end() && Impl::footprintInside(impl_->entries[it->second], box);
+}
+
+bool LaneletLocator::containsFootprint(std::span<const Id> lanelets, const OrientedBox& box,
+                                       double spacing) const {
+  std::vector<const Entry*> entries;
+  for (Id id : lanelets) {
+    const auto it = impl_->byId.find(id);
+    if (it != impl_->byId.end()) entries.push_back(&impl_->entries[it->second]);
+  }
+  if (entries.empty()) return false;
+  // One lanelet alone is checked exactly.
+  for (const Entry* e : entries) {
+    if (Impl::footprintInside(*e, box)) return true;
+  }
+  const auto corners = box.corners();
+  for (std::size_t i = 0; i < 4; ++i) {
+    const Point2 a = corners[i];
+    const Point2 b = corners[(i + 1) % 4];
+    const int steps = std::max(1, static_cast<int>(std::ceil(distance(a, b) / spacing)));
+    for (int k = 0; k < steps; ++k) {
+      const Point2 p = lerp(a, b, static_cast<double>(k) / steps);
+      const bool covered = std::any_of(entries.begin(), entries.end(),
+                                       [&](const Entry* e) { return Impl::inside(*e, p); });
+      if (!covered) return false;
+    }
+  }
+  return true;
+}
+
+std::optional<LaneletRef> LaneletLocator::locate(const Pose2& pose, const Route* route,
+                                                 double maxHeadingError) const {
+  struct Candidate {
+    LaneletRef ref;
+    bool onRoute;
+    double headingError;
+    double lateral;
+  };
+  std::optional<Candidate> best;
+  impl_->forCandidates(BoundingBox{pose.position, pose.position}, [&](const Entry& e) {
+    if (!e.lanelet->vehicleAccess || !Impl::inside(e, pose.position)) return;
+    for (const bool inverted : {false, true}) {
+      const DirectedLanelet* d = impl_->map->directed({e.id, inverted});
+      if (d == nullptr) continue;
+      const Polyline::Projection proj = d->centre.project(pose.position);
+      const double error = std::abs(normalizeAngle(pose.yaw - d->centre.headingAt(proj.s)));
+      if (error > maxHeadingError) continue;
+      const Candidate c{d->ref, route != nullptr && route->contains(d->ref), error, proj.distance};
+      // Route lanelets first, then the better aligned, then the nearer centre line.
+      if (!best || std::tuple(!c.onRoute, c.headingError, c.lateral) <
+                       std::tuple(!best->onRoute, best->headingError, best->lateral)) {
+        best = c;
+      }
+    }
+  });
+  if (!best) return std::nullopt;
+  return best->ref;
+}
+
+std::optional<std::pair<LaneletRef, double>> LaneletLocator::nearest(Point2 p,
+                                                                     double maxDistance) const {
+  std::optional<std::pair<LaneletRef, double>> best;
+  impl_->forCandidates(BoundingBox{p, p}.inflated(maxDistance), [&](const Entry& e) {
+    if (!e.lanelet->vehicleAccess) return;
+    double d = 0.0;
+    if (!Impl::inside(e, p)) {
+      d = std::min(e.lanelet->left.project(p).distance, e.lanelet->right.project(p).distance);
+    }
+    if (d <= maxDistance && (!best || d < best->second)) {
+      best = std::pair{LaneletRef{e.id, false}, d};
+    }
+  });
+  return best;
+}
+
+bool LaneletLocator::isSimple(Id lanelet) const {
+  const auto it = impl_->byId.find(lanelet);
+  return it != impl_->byId.end() && impl_->entries[it->second].polygon.is_simple();
+}
+
+}  // namespace arbiter::geometry

@@ -1,0 +1,166 @@
+// Routing, lane changes needed, corridors and ego localization on the handmade two-lane map
+// (test/geometry/data/two_lanes.osm, described in its header comment) and on the real
+// Lanelet2 example map.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "arbiter/geometry/corridor.hpp"
+#include "arbiter/geometry/lanelet2.hpp"
+#include "arbiter/geometry/locator.hpp"
+#include "arbiter/geometry/routing.hpp"
+#include "test_support.hpp"
+
+namespace arbiter::geometry {
+namespace {
+
+// Right lane 1000, 1001, 1002 (then the two-way 1020), left lane 1010, 1011, 1012; the centre
+// line is dashed along the first two segments and solid along the third.
+class geometry_TwoLanes : public ::testing::Test {
+ protected:
+  geometry_TwoLanes()
+      : map_(loadLanelet2(test::corpus("two_lanes.osm"), UtmProjector({49.0005, 8.4005})).map),
+        graph_(map_),
+        locator_(map_) {}
+  LaneletMap map_;
+  RoutingGraph graph_;
+  LaneletLocator locator_;
+};
+
+TEST_F(geometry_TwoLanes, GraphHasSuccessorAndAllowedLaneChangeEdgesOnly) {
+  const auto edges = graph_.edges({1010, false});
+  ASSERT_EQ(edges.size(), 2u);
+  EXPECT_EQ(edges[0].to.id, 1011);
+  EXPECT_EQ(edges[0].maneuver, Maneuver::Follow);
+  EXPECT_EQ(edges[1].to.id, 1000);
+  EXPECT_EQ(edges[1].maneuver, Maneuver::LaneChangeRight);
+  EXPECT_EQ(graph_.edges({1012, false}).size(), 0u);  // solid line, lane ends
+  EXPECT_FALSE(graph_.routable({1030, false}));       // crosswalk: not for cars
+}
+
+TEST_F(geometry_TwoLanes, RouteCountsLaneChangesNeeded) {
+  const auto route = graph_.route({1010, false}, {1020, false});
+  ASSERT_TRUE(route);
+  EXPECT_EQ(route->laneChanges(), 1);
+  EXPECT_EQ(route->start().id, 1010);
+  EXPECT_EQ(route->goal().id, 1020);
+  // 50 m left, half of the lanelet left sideways and half of the one entered, then 100 m.
+  EXPECT_NEAR(route->length(), 200.0, 1.5);
+  EXPECT_EQ(route->laneChangesNeeded({1010, false}), 1);
+  EXPECT_EQ(route->laneChangesNeeded({1011, false}), 1);
+  EXPECT_EQ(route->laneChangesNeeded({1000, false}), 0);
+  EXPECT_EQ(route->laneChangesNeeded({1002, false}), 0);
+  EXPECT_FALSE(route->contains({1012, false}));  // behind a solid line: goal unreachable
+  EXPECT_EQ(route->next(map_, {1010, false}), (LaneletRef{1011, false}));
+}
+
+TEST_F(geometry_TwoLanes, RouteAgainstTheOneWayDirectionDoesNotExist) {
+  EXPECT_FALSE(graph_.route({1002, false}, {1000, false}));
+  // The two-way lanelet can be driven back, but leads nowhere then.
+  EXPECT_TRUE(graph_.routable({1020, true}));
+  EXPECT_FALSE(graph_.route({1020, true}, {1000, false}));
+}
+
+TEST_F(geometry_TwoLanes, FollowLaneCorridorEndsAtTheLastChanceToChangeLanes) {
+  const auto route = graph_.route({1010, false}, {1020, false});
+  ASSERT_TRUE(route);
+  const auto c = followLaneCorridor(map_, *route, {1010, false});
+  ASSERT_TRUE(c);
+  EXPECT_EQ(c->kind, Corridor::Kind::FollowLane);
+  ASSERT_EQ(c->lanelets.size(), 2u);  // 1010, 1011: 1012 is behind the solid line
+  EXPECT_EQ(c->lanelets.back().id, 1011);
+  EXPECT_EQ(c->laneChangesNeeded, 1);
+  EXPECT_NEAR(c->length(), 100.0, 1.0);
+  EXPECT_EQ(c->speedLimits.size(), c->reference.size());
+  EXPECT_NEAR(c->speedLimitAt(10.0), 30.0 / 3.6, 1e-9);  // lanelet 1010's speed limit
+  EXPECT_NEAR(c->speedLimitAt(80.0), 50.0 / 3.6, 1e-9);
+  const auto [left, right] = c->lateralLimitsAt(25.0);
+  EXPECT_NEAR(left, 1.75, 0.05);
+  EXPECT_NEAR(right, -1.75, 0.05);
+  // On the right lane no change is needed: the corridor runs to the goal.
+  const auto c2 = followLaneCorridor(map_, *route, {1000, false});
+  ASSERT_TRUE(c2);
+  EXPECT_EQ(c2->lanelets.size(), 4u);
+  EXPECT_EQ(c2->laneChangesNeeded, 0);
+  EXPECT_FALSE(followLaneCorridor(map_, *route, {1012, false}));  // not on the route
+}
+
+TEST_F(geometry_TwoLanes, LaneChangeCorridorCutsTheEgoLane) {
+  const auto route = graph_.route({1010, false}, {1020, false});
+  ASSERT_TRUE(route);
+  const auto c = laneChangeCorridor(map_, *route, {1010, false}, Side::Right, 30.0);
+  ASSERT_TRUE(c);
+  EXPECT_EQ(c->kind, Corridor::Kind::LaneChangeRight);
+  EXPECT_EQ(c->targetLanelets.front().id, 1000);
+  EXPECT_EQ(c->targetLanelets.size(), 4u);
+  EXPECT_EQ(c->laneChangesNeeded, 0);
+  EXPECT_NEAR(c->egoLaneEnd, 30.0, 0.5);
+  EXPECT_NEAR(c->length(), 200.0, 1.5);
+  // Before the cut the corridor spans both lanes, after it only the target lane.
+  auto [left, right] = c->lateralLimitsAt(10.0);
+  EXPECT_NEAR(left, 5.25, 0.05);
+  EXPECT_NEAR(right, -1.75, 0.05);
+  std::tie(left, right) = c->lateralLimitsAt(60.0);
+  EXPECT_NEAR(left, 1.75, 0.05);
+  // No change to the left from the left lane, and none across the solid line.
+  EXPECT_FALSE(laneChangeCorridor(map_, *route, {1010, false}, Side::Left, 30.0));
+  EXPECT_FALSE(laneChangeCorridor(map_, *route, {1002, false}, Side::Left, 30.0));
+}
+
+TEST_F(geometry_TwoLanes, LocatesPointsAndTheEgoLanelet) {
+  EXPECT_EQ(locator_.containing({25.0, 1.75}), std::vector<Id>{1000});
+  EXPECT_EQ(locator_.containing({25.0, 5.0}), std::vector<Id>{1010});
+  EXPECT_TRUE(locator_.containing({25.0, 20.0}).empty());
+  // The crosswalk overlaps the road: both contain its points.
+  EXPECT_EQ(locator_.containing({62.0, 1.0}).size(), 2u);
+  EXPECT_EQ(locator_.locate({{25.0, 5.0}, 0.0}), (LaneletRef{1010, false}));
+  EXPECT_FALSE(locator_.locate({{25.0, 5.0}, std::numbers::pi}));  // wrong way on a one-way lane
+  EXPECT_EQ(locator_.locate({{175.0, 1.75}, std::numbers::pi}), (LaneletRef{1020, true}));
+  const auto near = locator_.nearest({25.0, -1.0});
+  ASSERT_TRUE(near);
+  EXPECT_EQ(near->first.id, 1000);
+  // About 1 m (UTM grid convergence tilts the handmade map by half a degree).
+  EXPECT_NEAR(near->second, map_.laneletAt(1000).right.project({25.0, -1.0}).distance, 1e-9);
+  EXPECT_NEAR(near->second, 1.0, 0.25);
+  EXPECT_TRUE(locator_.isSimple(1000));
+}
+
+TEST_F(geometry_TwoLanes, FootprintContainment) {
+  const OrientedBox inLane{{25.0, 1.75}, 0.0, 4.5, 1.8};
+  EXPECT_TRUE(locator_.containsFootprint(1000, inLane));
+  EXPECT_FALSE(locator_.containsFootprint(1010, inLane));
+  const OrientedBox onLine{{25.0, 3.5}, 0.0, 4.5, 1.8};
+  EXPECT_FALSE(locator_.containsFootprint(1000, onLine));
+  const Id bothLanes[] = {1000, 1010};
+  EXPECT_TRUE(locator_.containsFootprint(bothLanes, onLine));
+  const OrientedBox acrossBorder{{50.0, 1.75}, 0.0, 4.5, 1.8};
+  EXPECT_FALSE(locator_.containsFootprint(1000, acrossBorder));
+  const Id lane[] = {1000, 1001};
+  EXPECT_TRUE(locator_.containsFootprint(lane, acrossBorder));
+  const OrientedBox rotated{{25.0, 1.75}, 0.8, 4.5, 1.8};  // sticks out of the 3.5 m lane
+  EXPECT_FALSE(locator_.containsFootprint(1000, rotated));
+}
+
+TEST(geometry_ExampleMap, LocatesEveryVehicleLaneletAtItsCentre) {
+  const auto path = test::sharedData("lanelet2/mapping_example.osm");
+  ARBITER_REQUIRE_DATA(path);
+  const LaneletMap map = loadLanelet2(path, UtmProjector()).map;
+  const LaneletLocator locator(map);
+  std::size_t located = 0;
+  std::size_t vehicle = 0;
+  for (const Lanelet& l : map.lanelets()) {
+    if (!l.vehicleAccess) continue;
+    ++vehicle;
+    const Point2 p = l.centre.pointAt(0.5 * l.centre.length());
+    const double yaw = l.centre.headingAt(0.5 * l.centre.length());
+    const auto ref = locator.locate({p, yaw});
+    // Overlapping lanelets (intersections) may report another one with the same heading.
+    if (ref && (ref->id == l.id || locator.contains(ref->id, p))) ++located;
+  }
+  EXPECT_EQ(located, vehicle);
+}
+
+}  // namespace
+}  // namespace arbiter::geometry
