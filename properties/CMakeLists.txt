@@ -1,0 +1,7 @@
+# RapidCheck generators and the kernel's invariants as executable properties (DESIGN.md), used
+# by test/properties/ and by `arbiter properties`. librapidcheck.a is not position-independent:
+# link this static library into executables only, never into a shared library.
+find_package(rapidcheck CONFIG REQUIRED)
+arbiter_module(properties SOURCES
+  src/generators.cpp)
+target_link_libraries(arbiter_properties PUBLIC arbiter::arbitration rapidcheck)
