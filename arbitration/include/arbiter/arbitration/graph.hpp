@@ -99,10 +99,7 @@ class Graph {
     trace_.tick = tickCount_;
     trace_.time = now;
     if (tracing_) {
-      for (std::size_t i = 0; i < slots_.size(); ++i) {
-        trace_.nodes[i] = NodeRecord{};
-        trace_.nodes[i].activeBefore = persist_[i].inControl;
-      }
+      for (std::size_t i = 0; i < slots_.size(); ++i) trace_.nodes[i].clear(persist_[i].inControl);
     }
 
     const bool applicableRoot = applicable(0);

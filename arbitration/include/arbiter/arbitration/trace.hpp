@@ -65,6 +65,22 @@ struct NodeRecord {
   std::int32_t selectedOption = -1;       ///< arbitrators: index of the selected option, -1 none
   ContractViolation violations = ContractViolation::None;  ///< breaches seen this tick (C1-C4)
 
+  /// Back to the state of a new tick. Cheaper than assigning NodeRecord{}: the text buffers are
+  /// emptied, not overwritten (this runs for every node in every traced tick).
+  void clear(bool inControlBefore) noexcept {
+    invocation = commitment = Truth::NotEvaluated;
+    outcome = Outcome::NotEvaluated;
+    reason.clear();
+    exception.clear();
+    hasCost = false;
+    cost = effectiveCost = 0.0;
+    activeBefore = inControlBefore;
+    activeAfter = gainedControl = lostControl = false;
+    selection = Selection::None;
+    selectedOption = -1;
+    violations = ContractViolation::None;
+  }
+
   /// True when this node's evaluation failed (rejected, threw, cost failed, no decision).
   [[nodiscard]] bool failed() const noexcept {
     return outcome != Outcome::NotEvaluated && outcome != Outcome::Accepted;

@@ -1,0 +1,77 @@
+#pragma once
+// Graphs and inputs for the kernel's benchmark and its allocation test: the paper's full
+// automated-driving graph and a 200-leaf random graph, both as abstract graphs (behaviors
+// that only read their answers from the tick's input row, the cheapest possible behaviors).
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "arbiter/arbitration/abstract.hpp"
+#include "arbiter/examples/paper_graphs.hpp"
+
+namespace arbiter::bench {
+
+namespace arb = arbiter::arbitration;
+
+inline arb::GraphStructure paperStructure() { return arb::describe(*examples::automatedDrivingGraph()); }
+
+/// Root priority over 8 groups, each an arbitrator of a random kind over 5 arbitrators of random
+/// kinds over 5 behaviors each (200 behaviors), then a last-resort fallback.
+inline arb::GraphStructure randomStructure(std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  const auto pickKind = [&] {
+    constexpr arb::NodeKind kinds[] = {arb::NodeKind::Priority, arb::NodeKind::Sequence, arb::NodeKind::Random,
+                                       arb::NodeKind::Cost};
+    return kinds[rng() % 4];
+  };
+  arb::GraphStructure s;
+  const auto add = [&](std::string name, arb::NodeKind kind, std::int32_t parent) {
+    arb::NodeInfo n;
+    n.name = std::move(name);
+    n.kind = kind;
+    n.parent = parent;
+    n.depth = parent < 0 ? 0 : s[static_cast<std::size_t>(parent)].depth + 1;
+    if (parent >= 0) {
+      auto& p = s[static_cast<std::size_t>(parent)];
+      n.indexInParent = static_cast<std::int32_t>(p.children.size());
+      p.children.push_back(static_cast<std::int32_t>(s.size()));
+      if (p.kind != arb::NodeKind::Sequence && rng() % 2 == 0) n.flags = arb::OptionFlag::Interruptable;
+      n.weight = 1.0 + static_cast<double>(rng() % 4);
+    }
+    if (kind == arb::NodeKind::Cost) n.hysteresis = 0.5;
+    if (kind == arb::NodeKind::Random) n.seed = rng();
+    s.push_back(std::move(n));
+    return static_cast<std::int32_t>(s.size() - 1);
+  };
+  const auto root = add("Root", arb::NodeKind::Priority, -1);
+  int leaf = 0;
+  for (int g = 0; g < 8; ++g) {
+    const auto group = add("G" + std::to_string(g), pickKind(), root);
+    for (int m = 0; m < 5; ++m) {
+      const auto mid = add("G" + std::to_string(g) + "M" + std::to_string(m), pickKind(), group);
+      for (int b = 0; b < 5; ++b) add("B" + std::to_string(leaf++), arb::NodeKind::Behavior, mid);
+    }
+  }
+  const auto fallback = add("SafeStop", arb::NodeKind::Behavior, root);
+  s[static_cast<std::size_t>(fallback)].contracts = arb::Contracts::lastResort();
+  return s;
+}
+
+/// `count` input rows with random conditions, verdicts and costs (seeded).
+inline std::vector<arb::AbstractInputs> randomInputs(const arb::GraphStructure& s, std::size_t count, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::vector<arb::AbstractInputs> rows(count);
+  for (auto& row : rows) {
+    row.nodes.resize(s.size());
+    for (auto& v : row.nodes) {
+      v.invocation = rng() % 3 != 0;
+      v.commitment = rng() % 2 == 0;
+      v.accepted = rng() % 8 != 0;
+      v.cost = static_cast<double>(rng() % 100) / 10.0;
+    }
+  }
+  return rows;
+}
+
+}  // namespace arbiter::bench
