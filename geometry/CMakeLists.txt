@@ -19,7 +19,8 @@ arbiter_module(geometry SOURCES
   src/commonroad_loader.cpp
   src/load.cpp
   src/routing.cpp
-  src/corridor.cpp)
+  src/corridor.cpp
+  src/collision.cpp)
 
 # CGAL in one object library of its own: CGAL::CGAL adds -frounding-math and CGAL_USE_GMPXX to
 # whatever links it, so only this translation unit gets them. LGPL packages only (kernel,
