@@ -7,3 +7,7 @@ arbiter_test(arbitration_allocation_tests
   SOURCES allocation_test.cpp ${PROJECT_SOURCE_DIR}/bench/arbitration/alloc_counter.cpp
   LIBRARIES arbiter::arbitration arbiter::examples)
 target_include_directories(arbitration_allocation_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench/arbitration)
+
+# The tests and docs/semantics.md name the same rules.
+add_test(NAME arbitration.rule_coverage
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_rule_coverage.cmake)

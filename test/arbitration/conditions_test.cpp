@@ -327,6 +327,32 @@ TEST(RuleG1, RestoredStateContinuesExactlyLikeTheOriginal) {
   EXPECT_EQ(a, b);
 }
 
+TEST(RuleG2, StateFollowsTheNewPathAndSinceOnlyMovesOnAChange) {
+  Probes p;
+  auto a = p.make("A", true);
+  auto b = p.make("B", true);
+  auto cost = std::make_shared<Cost>("Cost", probeCost());
+  cost->addOption(a, kInterruptable).addOption(b, kInterruptable);
+  auto c = p.make("C", false);
+  auto root = std::make_shared<Priority>("Root");
+  root->addOption(c, kInterruptable).addOption(cost, kInterruptable);
+  TestGraph g(root, probeVerifier());
+  a->cost = 1.0;
+  b->cost = 2.0;
+  g.tick({}, t0);
+  EXPECT_EQ(g.state().activeOption, (std::vector<std::int32_t>{1, -1, 0, -1, -1}));
+  EXPECT_EQ(g.state().activeSince[2], 0.0);
+  g.tick({}, t1);  // same option: since stays
+  EXPECT_EQ(g.state().activeSince[2], 0.0);
+  b->cost = 0.0;
+  g.tick({}, t2);  // switch: since moves
+  EXPECT_EQ(g.state().activeOption[2], 1);
+  EXPECT_DOUBLE_EQ(g.state().activeSince[2], 0.2);
+  c->inv = true;
+  g.tick({}, t3);  // the cost arbitrator leaves the path: its active option is cleared
+  EXPECT_EQ(g.state().activeOption, (std::vector<std::int32_t>{0, -1, -1, -1, -1}));
+}
+
 TEST(RuleG3, ANodeMayHaveOnlyOnePlace) {
   Probes p;
   auto a = p.make("A", true);

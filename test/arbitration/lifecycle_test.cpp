@@ -150,6 +150,20 @@ TEST(RuleC2, NeverCommitsBreachIsRecorded) {
   EXPECT_TRUE(has(g.trace().nodes[1].violations, ContractViolation::Committed));
 }
 
+TEST(RuleC3, TrustedIsAPermissionNotAPromise) {
+  Probes p;
+  auto stop = p.make("Stop", true, false, Contracts{.trusted = true});
+  stop->throwInCommand = true;  // trusted does not make a throwing command succeed
+  auto root = std::make_shared<Priority>("Root");
+  root->addOption(stop);
+  TestGraph g(root, [](const World&, const Cmd&, Time) { return Verdict::reject("never"); });
+  EXPECT_FALSE(g.tick({}, at(0)));
+  EXPECT_EQ(g.trace().nodes[1].outcome, Outcome::CommandThrew);
+  EXPECT_FALSE(g.trace().anyContractViolation());  // no promise was broken
+  stop->throwInCommand = false;
+  EXPECT_EQ(chosen(g.tick({}, at(1))), "Stop");  // exempt from the verifier that rejects all
+}
+
 TEST(RuleC4, NoThrowBreachIsRecordedForEveryKindOfCall) {
   Probes p;
   auto a = p.make("A", true, false, Contracts{.noThrow = true});

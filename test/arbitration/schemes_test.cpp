@@ -13,6 +13,15 @@ namespace {
 
 Time at(int tick) { return Time{0.1 * tick}; }
 
+GraphStructure structureWithInterruptableStep() {
+  Probes p;
+  auto seq = std::make_shared<Sequence>("Seq");
+  seq->addOption(p.make("S1")).addOption(p.make("S2"));
+  auto s = describe(*seq);
+  s[2].flags = OptionFlag::Interruptable;
+  return s;
+}
+
 // ----- priority ------------------------------------------------------------------------------
 
 TEST(RuleP1, FirstApplicableAcceptedOptionWins) {
@@ -60,6 +69,32 @@ struct SequenceFixture {
   }
   Selection why() const { return g->trace().nodes[1].selection; }
 };
+
+TEST(RuleQ1, SequenceIsCommittedWhileItsStepIsOrTheNextStepIsReady) {
+  Probes p;
+  auto high = p.make("High", false);
+  auto s1 = p.make("S1", true, true);
+  auto s2 = p.make("S2", false, false);
+  auto seq = std::make_shared<Sequence>("Seq");
+  seq->addOption(s1).addOption(s2);
+  auto root = std::make_shared<Priority>("Root");
+  root->addOption(high).addOption(seq).addOption(p.fallback());
+  TestGraph g(root, probeVerifier());
+  EXPECT_EQ(chosen(g.tick({}, at(0))), "S1");
+  high->inv = true;  // the sequence is committed through S1: held against High
+  s1->inv = false;
+  EXPECT_EQ(chosen(g.tick({}, at(1))), "S1");
+  s1->com = false;
+  s2->inv = true;  // committed through "S1 done and S2 ready"
+  EXPECT_EQ(chosen(g.tick({}, at(2))), "S2");
+  EXPECT_EQ(g.trace().nodes[static_cast<std::size_t>(g.indexOf("Seq"))].commitment, Truth::True);
+  EXPECT_EQ(chosen(g.tick({}, at(3))), "High");  // S2 never committed: the sequence ends
+}
+
+TEST(RuleQ1, SequenceStepsTakeNoFlags) {
+  auto s = structureWithInterruptableStep();
+  EXPECT_THROW(validateStructure(s), std::invalid_argument);
+}
 
 TEST(RuleQ2, EntersThroughTheFirstStepOnly) {
   SequenceFixture f;
