@@ -3,5 +3,10 @@
 # link this static library into executables only, never into a shared library.
 find_package(rapidcheck CONFIG REQUIRED)
 arbiter_module(properties SOURCES
-  src/generators.cpp)
+  src/generators.cpp
+  src/reference.cpp
+  src/harness.cpp
+  src/checks.cpp
+  src/properties.cpp
+  src/stateful.cpp)
 target_link_libraries(arbiter_properties PUBLIC arbiter::arbitration rapidcheck)

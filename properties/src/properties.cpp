@@ -1,0 +1,195 @@
+// The property bodies and their registry. Each body draws a case (graph, optional start state,
+// tick table), runs the real kernel (harness.hpp) and applies one check of checks.cpp.
+
+#include "arbiter/properties/properties.hpp"
+
+#include <algorithm>
+
+#include "arbiter/properties/reference.hpp"
+#include "arbiter/properties/stateful.hpp"
+
+namespace arbiter::properties {
+
+namespace {
+
+struct Case {
+  arb::GraphStructure structure;
+  RunOptions options;
+  std::vector<arb::AbstractInputs> table;
+};
+
+Case drawCase(const Scope& scope, bool wellFormed, InputConfig inputs = {}) {
+  Case c;
+  if (scope.graph) {
+    c.structure = *scope.graph;
+  } else {
+    auto shape = scope.shape;
+    shape.wellFormed = wellFormed;
+    c.structure = *genGraphStructure(shape);
+  }
+  inputs.allowFaults = inputs.allowFaults && scope.shape.allowFaults;
+  // Half of the cases start from a random state satisfying Inv (restore), the rest from the
+  // initial state; shrinking prefers the initial state.
+  if (*rc::gen::weightedElement<bool>({{1, false}, {1, true}})) {
+    c.options.start = *genInvState(c.structure);
+    c.options.startTime = kRestoredStart;
+  }
+  c.table = *genTicks(c.structure, scope.maxTicks, inputs);
+  return c;
+}
+
+void require(const std::string& error) {
+  if (!error.empty()) RC_FAIL(error);
+}
+
+Run runCase(const Case& c) { return runTable(c.structure, c.table, c.options); }
+
+template <std::string (*Check)(const Run&), bool WellFormed = false>
+void simple(const Scope& scope) {
+  require(Check(runCase(drawCase(scope, WellFormed))));
+}
+
+void noExceptionEscapes(const Scope& scope) {
+  InputConfig inputs;
+  inputs.allowFaults = true;
+  auto c = drawCase(scope, false, inputs);
+  c.options.harness.verifierThrows = *rc::gen::arbitrary<bool>();
+  require(check::exceptions(runCase(c)));
+}
+
+void fallbackNotShadowed(const Scope& scope) {
+  arb::GraphStructure s;
+  if (scope.graph) {
+    s = *scope.graph;
+  } else {
+    auto shape = scope.shape;
+    shape.wellFormed = true;
+    s = *genGraphStructure(shape);
+    // I2's static premise: no other last resort (it never fails) competes with the fallback.
+    RC_PRE(std::count_if(s.begin(), s.end(), [](const arb::NodeInfo& n) { return isLastResort(n); }) == 1);
+  }
+  RC_PRE(isWellFormed(s));
+  const auto state = *genInvState(s);
+  // The inputs most hostile to every other option: nothing invocable or committed, every
+  // command rejected, and where no contract forbids it, the command throws.
+  arb::AbstractInputs hostile{std::vector<arb::LeafInputs>(s.size())};
+  for (auto& v : hostile.nodes) {
+    v.accepted = false;
+    v.fault = arb::Fault::CommandThrows;
+  }
+  enforceContracts(s, hostile);
+  Harness h(s);
+  h.restore(state);
+  const auto r = h.tick(hostile, kRestoredStart);
+  const auto fallback = s[0].children.back();
+  if (r.escaped || r.leaf != fallback) {
+    RC_FAIL("from this state, with every other option failing, the decision is " +
+            (r.command ? "'" + s[static_cast<std::size_t>(r.leaf)].name + "'" : r.reason) +
+            ", not the fallback: it is shadowed (I2)");
+  }
+}
+
+void contractMonitors(const Scope& scope) {
+  InputConfig inputs;
+  inputs.breakContracts = true;
+  const auto c = drawCase(scope, false, inputs);
+  const auto run = runCase(c);
+  require(check::contractMonitors(run));
+  // The monitors only record: without the monitored contracts the decisions are the same.
+  auto stripped = c.options;
+  stripped.harness.stripContracts = true;
+  const auto plain = runTable(c.structure, c.table, stripped);
+  for (std::size_t k = 0; k < run.ticks.size() && k < plain.ticks.size(); ++k) {
+    const auto& a = run.ticks[k];
+    const auto& b = plain.ticks[k];
+    if (!sameCommand(a.command, b.command) || !sameDefinedState(a.after, b.after) || a.events != b.events) {
+      RC_FAIL("tick " + std::to_string(k) + ": a contract breach changed the decision (C: monitors only record)");
+    }
+  }
+}
+
+void determinism(const Scope& scope) {
+  const auto c = drawCase(scope, false);
+  const auto a = runCase(c);
+  const auto b = runCase(c);
+  RC_ASSERT(a.ticks.size() == b.ticks.size());
+  for (std::size_t k = 0; k < a.ticks.size(); ++k) {
+    const auto diff = differences(a.ticks[k], b.ticks[k]);
+    if (!diff.empty()) RC_FAIL("tick " + std::to_string(k) + ": the same inputs gave a different result: " + diff);
+  }
+}
+
+void replay(const Scope& scope) {
+  const auto c = drawCase(scope, false);
+  const auto recorded = runCase(c);
+  RC_PRE(!recorded.ticks.empty());
+  const auto cut = *rc::gen::inRange<std::size_t>(0, recorded.ticks.size());
+  Harness h(c.structure, c.options.harness);
+  h.restore(recorded.ticks[cut].before);
+  if (!(h.state() == recorded.ticks[cut].before)) RC_FAIL("restore(state()) does not give back the state");
+  for (std::size_t k = cut; k < recorded.ticks.size(); ++k) {
+    const auto again = h.tick(recorded.ticks[k].inputs, recorded.ticks[k].time);
+    const auto diff = differences(recorded.ticks[k], again);
+    if (!diff.empty()) {
+      RC_FAIL("replaying from the state before tick " + std::to_string(cut) + ": tick " + std::to_string(k) +
+              " differs from the recording: " + diff);
+    }
+  }
+}
+
+std::vector<Property> makeRegistry() {
+  using namespace check;
+  return {
+      {"G_StateUpdate", "G1, G2", "every tick keeps Inv, and active options and dwell clocks follow G2", false,
+       &simple<&stateUpdate>},
+      {"S1_Snapshot", "S1, A2", "each condition and command is computed at most once per tick; commitment only of nodes in control",
+       false, &simple<&snapshot>},
+      {"S3_NoExceptionEscapes", "S3, V3, D2",
+       "no exception of a behavior or verifier leaves a tick; a throwing condition counts as false", false, &noExceptionEscapes},
+      {"D_Decisions", "D1, D2, V1, V2",
+       "a decision is the verified (or trusted) command of the behavior ending the new path; otherwise none, never a substitute",
+       false, &simple<&decisions>},
+      {"I1_NeverNoDecision", "I1", "every tick of a well-formed graph has a verified or trusted decision", true,
+       &simple<&neverNoDecision, true>},
+      {"I2_FallbackSelected", "I2", "when every other root option is not applicable or fails, the fallback is selected", true,
+       &simple<&fallbackSelected, true>},
+      {"I2_FallbackNotShadowed", "I2", "from every Inv state, some inputs select the fallback", true, &fallbackNotShadowed},
+      {"I3_CommitmentRespected", "I3, A4, Q3",
+       "an active, committed, non-interruptable option that is accepted is kept", false, &simple<&commitment>},
+      {"I4_OnlyApplicableSelected", "I4, A3, Q2", "every selected option is applicable; sequences are entered at an invocable first step",
+       false, &simple<&applicability>},
+      {"I5_PriorityOrder", "I5, P1, A4, A5", "priority selects the held option or the first applicable accepted one", false,
+       &simple<&priorityOrder>},
+      {"I5_SequenceProgress", "I5, Q2, Q3, Q4", "a sequence enters at step 1, stays or advances by one, aborts when that step fails",
+       false, &simple<&sequenceProgress>},
+      {"I5_CostOrder", "I5, K1-K4", "cost selects the held/dwelling option or the cheapest effective cost, ties to the active then the earlier",
+       false, &simple<&costOrder>},
+      {"I5_RandomDraws", "I5, R1-R3", "random selects by the seeded splitmix64 draws among applicable candidates, redrawing after failures",
+       false, &simple<&randomDraws>},
+      {"I6_Lifecycle", "I6, L1-L3", "gain/lose alternate per node, losses before gains, only along the path change; commands from nodes in control",
+       false, &simple<&lifecycle>},
+      {"I6_LifecycleStateful", "I6, L1-L4", "random ticks and resets against a reference lifecycle model (rc::state)", false,
+       &statefulLifecycle},
+      {"C_ContractMonitors", "C1-C4", "monitors record a breach exactly when a declared contract is broken, and never change the decision",
+       false, &contractMonitors},
+      {"Determinism", "G1, R1", "the same state and inputs give the same decisions, traces and notifications", false, &determinism},
+      {"Replay", "G1", "restoring a recorded state and re-running the table reproduces the recording", false, &replay},
+      {"Conformance", "all", "the kernel agrees with the reference model of docs/semantics.md (reference.hpp) tick by tick",
+       false, &simple<&conformance>},
+  };
+}
+
+}  // namespace
+
+const std::vector<Property>& allProperties() {
+  static const std::vector<Property> registry = makeRegistry();
+  return registry;
+}
+
+const Property* findProperty(std::string_view name) {
+  const auto& all = allProperties();
+  const auto it = std::find_if(all.begin(), all.end(), [&](const Property& p) { return p.name == name; });
+  return it == all.end() ? nullptr : &*it;
+}
+
+}  // namespace arbiter::properties
