@@ -1,0 +1,359 @@
+#include "arbiter/planners/corridor_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <unordered_map>
+
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+
+#include "corridor_nlp.hpp"
+#include "reference_grid.hpp"
+
+namespace arbiter::planners {
+
+std::string toString(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kSuccess: return "success";
+    case PlanStatus::kInvalidInput: return "invalid input";
+    case PlanStatus::kSolverFailed: return "solver failed";
+    case PlanStatus::kConstraintViolated: return "constraint violated";
+  }
+  return "unknown";
+}
+
+namespace {
+
+using detail::CorridorNlp;
+using detail::FrenetState;
+using detail::kStateSize;
+using detail::NlpPoint;
+using detail::ReferenceGrid;
+
+std::string statusName(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed: return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option: return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception: return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory: return "Insufficient_Memory";
+    case Ipopt::Internal_Error: return "Internal_Error";
+  }
+  return "Unknown_Status";
+}
+
+// Position along the reference of an object's rear at time t (constant-velocity
+// extrapolation beyond the prediction).
+double leaderRearAt(const ReferenceGrid& grid, const ObjectPrediction& object, double t) {
+  const auto& poses = object.poses;
+  Eigen::Vector2d p;
+  if (t <= poses.front().time || poses.size() == 1) {
+    const auto& q = poses.front();
+    const double dtq = std::max(0.0, t - q.time);
+    p = q.position + dtq * q.speed * Eigen::Vector2d(std::cos(q.heading), std::sin(q.heading));
+  } else if (t >= poses.back().time) {
+    const auto& q = poses.back();
+    p = q.position +
+        (t - q.time) * q.speed * Eigen::Vector2d(std::cos(q.heading), std::sin(q.heading));
+  } else {
+    const auto it = std::upper_bound(poses.begin(), poses.end(), t,
+                                     [](double value, const PredictedPose& q) { return value < q.time; });
+    const auto& b = *it;
+    const auto& a = *(it - 1);
+    const double u = (t - a.time) / std::max(1e-9, b.time - a.time);
+    p = a.position + u * (b.position - a.position);
+  }
+  return grid.arcLength(p) - 0.5 * object.length;
+}
+
+struct PreviousSolution {
+  NlpPoint point;
+  double time = 0.0;
+  int steps = 0;
+};
+
+}  // namespace
+
+struct CorridorPlanner::Impl {
+  VehicleParameters vehicle;
+  PlannerOptions options;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  std::optional<PreviousSolution> previous;
+
+  Impl(VehicleParameters v, PlannerOptions o) : vehicle(v), options(std::move(o)) {
+    app = IpoptApplicationFactory();
+    // Empty file name: never read a stray ./ipopt.opt (PITFALLS.md).
+    const Ipopt::ApplicationReturnStatus init = app->Initialize("");
+    if (init != Ipopt::Solve_Succeeded) {
+      throw std::runtime_error("Ipopt failed to initialize: " + statusName(init));
+    }
+    auto opts = app->Options();
+    opts->SetStringValue("linear_solver", "mumps");  // the only one in Debian's build
+    opts->SetStringValue("hessian_approximation", "exact");
+    opts->SetStringValue("sb", "yes");
+    opts->SetIntegerValue("print_level", options.print_level);
+    opts->SetNumericValue("tol", options.tolerance);
+    opts->SetNumericValue("acceptable_tol", 1e-3);
+    opts->SetIntegerValue("max_iter", options.max_iterations);
+    opts->SetNumericValue("max_cpu_time", options.max_cpu_time);
+    // Monotone Fiacco-McCormick: 11 iterations on the benchmark problem against 18 adaptive.
+    opts->SetStringValue("mu_strategy", "monotone");
+    if (!options.ipopt_output_file.empty()) {
+      // output_file is only read by Initialize(), so open the file explicitly.
+      app->OpenOutputFile(options.ipopt_output_file,
+                          static_cast<Ipopt::EJournalLevel>(options.ipopt_output_file_level));
+    }
+    for (const auto& [name, value] : options.ipopt_string_options) {
+      opts->SetStringValue(name, value);
+    }
+    for (const auto& [name, value] : options.ipopt_numeric_options) {
+      opts->SetNumericValue(name, value);
+    }
+    for (const auto& [name, value] : options.ipopt_integer_options) {
+      opts->SetIntegerValue(name, value);
+    }
+  }
+
+  // The previous solution shifted by the elapsed steps into the new problem: values and
+  // multipliers are matched by (type, step) tags, s is re-based on the new start.
+  std::optional<std::pair<std::vector<double>, NlpPoint>> shiftedGuess(
+      const CorridorNlp& nlp, const FrenetState& start, double now) const {
+    if (!previous || previous->steps != nlp.steps()) {
+      return std::nullopt;
+    }
+    const double dt = options.step_time;
+    const auto shift = static_cast<int>(std::lround((now - previous->time) / dt));
+    const int N = nlp.steps();
+    if (shift < 0 || shift > N / 2) {
+      return std::nullopt;
+    }
+    const auto& prev = previous->point;
+    std::unordered_map<int, std::size_t> varIndex, rowIndex;
+    for (std::size_t i = 0; i < prev.varTag.size(); ++i) varIndex.emplace(prev.varTag[i], i);
+    for (std::size_t i = 0; i < prev.rowTag.size(); ++i) rowIndex.emplace(prev.rowTag[i], i);
+    const double sPrevAtShift =
+        prev.x[static_cast<std::size_t>(CorridorNlp::stateIndex(shift, detail::kS))];
+    const double offset = start.s - sPrevAtShift;
+
+    std::vector<double> x = nlp.heuristicGuess();
+    NlpPoint duals;
+    const auto n = static_cast<std::size_t>(nlp.variableCount());
+    duals.zL.assign(n, 0.0);
+    duals.zU.assign(n, 0.0);
+    duals.lambda.assign(static_cast<std::size_t>(nlp.rowCount()), 0.0);
+    const auto& tags = nlp.variableTags();
+    for (std::size_t i = 0; i < n; ++i) {
+      const int type = tags[i] / 1000;
+      const int step = tags[i] % 1000;
+      const int from = step + shift;
+      const int clamped = std::min(from, type >= 10 && type < 20 ? N - 1 : N);
+      const auto it = varIndex.find(type * 1000 + clamped);
+      if (it == varIndex.end()) {
+        continue;
+      }
+      double value = prev.x[it->second];
+      if (type == detail::kS) {
+        // Beyond the previous horizon: extrapolate s with the last speed.
+        const double vLast = prev.x[static_cast<std::size_t>(CorridorNlp::stateIndex(N, detail::kV))];
+        value += offset + dt * vLast * static_cast<double>(from - clamped);
+      }
+      x[i] = value;
+      duals.zL[i] = prev.zL[it->second];
+      duals.zU[i] = prev.zU[it->second];
+    }
+    const auto& rtags = nlp.rowTags();
+    for (std::size_t r = 0; r < rtags.size(); ++r) {
+      const int type = rtags[r] / 1000;
+      const int step = rtags[r] % 1000;
+      const int maxStep = type < 6 ? N - 1 : N;  // dynamics rows exist for steps 0..N-1
+      const auto it = rowIndex.find(type * 1000 + std::min(step + shift, maxStep));
+      if (it != rowIndex.end()) {
+        duals.lambda[r] = prev.lambda[it->second];
+      }
+    }
+    // The start state is fixed by the bounds; keep the guess consistent with it.
+    const double startValues[] = {start.s, start.v, start.a, start.d, start.dd, start.ddd};
+    for (int j = 0; j < detail::kTheta; ++j) {
+      x[static_cast<std::size_t>(CorridorNlp::stateIndex(0, j))] = startValues[j];
+    }
+    return std::make_pair(std::move(x), std::move(duals));
+  }
+
+  Trajectory toTrajectory(const ReferenceGrid& grid, const std::vector<double>& x,
+                          double t0) const {
+    Trajectory out;
+    const int N = options.steps;
+    out.points.reserve(static_cast<std::size_t>(N + 1));
+    for (int k = 0; k <= N; ++k) {
+      const auto at = [&](int j) { return x[static_cast<std::size_t>(CorridorNlp::stateIndex(k, j))]; };
+      const double s = at(detail::kS), v = at(detail::kV), a = at(detail::kA), d = at(detail::kD);
+      const double dd = at(detail::kDD), ddd = at(detail::kDDD), th = at(detail::kTheta);
+      const double kappa = grid.curvature().value(s);
+      const double scale = 1.0 - kappa * d;
+      TrajectoryPoint p;
+      p.time = t0 + options.step_time * static_cast<double>(k);
+      p.position = grid.toCartesian(s, d);
+      p.heading = grid.heading(s) + std::atan2(th, scale);
+      p.heading = std::remainder(p.heading, 2.0 * std::numbers::pi);
+      p.speed = std::hypot(v * scale, dd);
+      p.acceleration = a;
+      const double lateral = v * v * kappa + ddd - th * a;
+      p.curvature = p.speed > 0.5 ? lateral / (p.speed * p.speed) : kappa / std::max(0.1, scale);
+      out.points.push_back(p);
+    }
+    return out;
+  }
+
+  PlanResult plan(const CorridorProblem& problem) {
+    PlanResult result;
+    std::optional<ReferenceGrid> grid;
+    try {
+      grid.emplace(problem, options);
+    } catch (const std::invalid_argument& e) {
+      result.status = PlanStatus::kInvalidInput;
+      result.message = e.what();
+      return result;
+    }
+    for (const auto& leader : problem.leaders) {
+      if (leader.poses.empty()) {
+        result.status = PlanStatus::kInvalidInput;
+        result.message = "leader '" + leader.id + "' has no predicted pose";
+        return result;
+      }
+    }
+
+    detail::NlpSetup setup;
+    setup.grid = &*grid;
+    setup.vehicle = vehicle;
+    setup.options = options;
+    setup.start = grid->toFrenet(problem.ego);
+    auto& start = setup.start;
+    start.v = std::max(0.0, start.v);
+    if (start.v < 0.05) {
+      // At standstill the model cannot move sideways (theta v = dd); drop sensor noise.
+      start.dd = 0.0;
+      start.ddd = 0.0;
+    }
+    const double halfLength = 0.5 * vehicle.length;
+    const int n = std::max(1, vehicle.covering_circles);
+    const double segment = vehicle.length / n;
+    for (int c = 0; c < n; ++c) {
+      setup.circleOffsets.push_back(-halfLength + segment * (c + 0.5));
+    }
+    setup.circleRadius = std::hypot(0.5 * segment, 0.5 * vehicle.width) + options.footprint_margin;
+
+    // Stop objects and the corridor's end bound s from above (for steps >= 1). A stop line
+    // already behind the ego's front has been passed and is ignored.
+    setup.maxS = grid->length() - halfLength;
+    for (const auto& stop : problem.stops) {
+      const double sStop = grid->arcLength(stop.position);
+      if (sStop < start.s + halfLength) {
+        continue;
+      }
+      setup.maxS = std::min(setup.maxS, std::max(start.s, sStop - options.stop_margin - halfLength));
+    }
+    grid->capSpeedBefore(setup.maxS, 0.5 * options.stop_deceleration);
+    for (const auto& leader : problem.leaders) {
+      std::vector<double> rear;
+      for (int k = 0; k <= options.steps; ++k) {
+        rear.push_back(leaderRearAt(*grid, leader, options.step_time * k));
+      }
+      if (rear.front() < start.s) {
+        continue;  // not ahead of the ego: not a leader to follow
+      }
+      setup.leaderRear.push_back(std::move(rear));
+    }
+
+    Ipopt::SmartPtr<CorridorNlp> nlp = new CorridorNlp(std::move(setup));
+    auto opts = app->Options();
+    std::optional<std::pair<std::vector<double>, NlpPoint>> warm;
+    if (options.warm_start) {
+      warm = shiftedGuess(*nlp, nlp->setup().start, problem.ego.time);
+    }
+
+    const auto solve = [&](bool useWarm) {
+      if (useWarm) {
+        nlp->setInitialPoint(warm->first, warm->second);
+        opts->SetStringValue("warm_start_init_point", "yes");
+        opts->SetNumericValue("warm_start_bound_push", 1e-6);
+        opts->SetNumericValue("warm_start_mult_bound_push", 1e-6);
+        opts->SetNumericValue("mu_init", 1e-4);
+      } else {
+        nlp->setInitialPoint({}, std::nullopt);
+        opts->SetStringValue("warm_start_init_point", "no");
+        opts->SetNumericValue("mu_init", 0.1);
+      }
+      nlp->finalized = false;
+      const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
+      result.ipopt_status = static_cast<int>(status);
+      result.ipopt_status_name = statusName(status);
+      result.warm_started = useWarm;
+      // Statistics() is null when Ipopt aborts before iterating (PITFALLS.md).
+      const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics();
+      result.iterations += IsValid(stats) ? stats->IterationCount() : 0;
+      return status;
+    };
+
+    result.iterations = 0;
+    Ipopt::ApplicationReturnStatus status = solve(warm.has_value());
+    const auto succeeded = [](Ipopt::ApplicationReturnStatus s) {
+      return s == Ipopt::Solve_Succeeded || s == Ipopt::Solved_To_Acceptable_Level;
+    };
+    if (!succeeded(status) && warm) {
+      status = solve(false);  // a bad warm start must not cost the trajectory
+    }
+    if (!succeeded(status) || !nlp->finalized) {
+      result.status = PlanStatus::kSolverFailed;
+      result.message = "Ipopt: " + result.ipopt_status_name;
+      if (nlp->finalized) {
+        result.max_constraint_violation = nlp->maxViolation(nlp->solution.x);
+      }
+      previous.reset();  // never warm-start from a failed solve
+      return result;
+    }
+    const auto& x = nlp->solution.x;
+    result.cost = nlp->solutionCost;
+    result.max_constraint_violation = nlp->maxViolation(x);
+    // Ipopt's tolerances are relative to its scaling; insist on an absolute bound too.
+    constexpr double kMaxViolation = 1e-3;
+    if (result.max_constraint_violation > kMaxViolation) {
+      result.status = PlanStatus::kConstraintViolated;
+      result.message = "solution violates a constraint by " +
+                       std::to_string(result.max_constraint_violation);
+      previous.reset();
+      return result;
+    }
+    result.status = PlanStatus::kSuccess;
+    result.trajectory = toTrajectory(*grid, x, problem.ego.time);
+    previous = PreviousSolution{nlp->solution, problem.ego.time, options.steps};
+    return result;
+  }
+};
+
+CorridorPlanner::CorridorPlanner(VehicleParameters vehicle, PlannerOptions options)
+    : impl_(std::make_unique<Impl>(vehicle, std::move(options))) {}
+CorridorPlanner::~CorridorPlanner() = default;
+CorridorPlanner::CorridorPlanner(CorridorPlanner&&) noexcept = default;
+CorridorPlanner& CorridorPlanner::operator=(CorridorPlanner&&) noexcept = default;
+
+PlanResult CorridorPlanner::plan(const CorridorProblem& problem) { return impl_->plan(problem); }
+void CorridorPlanner::resetWarmStart() { impl_->previous.reset(); }
+const VehicleParameters& CorridorPlanner::vehicle() const { return impl_->vehicle; }
+const PlannerOptions& CorridorPlanner::options() const { return impl_->options; }
+
+}  // namespace arbiter::planners

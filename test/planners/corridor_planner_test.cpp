@@ -1,0 +1,258 @@
+// Corridor optimizer: the scenarios of issue 7, each result checked by the independent
+// checker (trajectory_check.hpp), plus Ipopt's derivative checker on the exact derivatives.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <unistd.h>
+
+#include "arbiter/planners/corridor_planner.hpp"
+#include "arbiter/planners/scenarios.hpp"
+#include "arbiter/planners/trajectory_check.hpp"
+
+namespace arbiter::planners {
+namespace {
+
+std::string describe(const CheckReport& report) {
+  std::string out;
+  for (std::size_t i = 0; i < report.violations.size() && i < 10; ++i) {
+    out += report.violations[i] + "\n";
+  }
+  return out;
+}
+
+// Plans and checks: every returned trajectory must pass the independent checker.
+PlanResult planAndCheck(CorridorPlanner& planner, const CorridorProblem& problem) {
+  PlanResult result = planner.plan(problem);
+  if (result.ok()) {
+    EXPECT_TRUE(result.trajectory.has_value());
+    const CheckReport report =
+        checkTrajectory(problem, planner.vehicle(), planner.options(), *result.trajectory);
+    EXPECT_TRUE(report.ok()) << describe(report);
+    EXPECT_EQ(result.trajectory->points.size(),
+              static_cast<std::size_t>(planner.options().steps + 1));
+  } else {
+    EXPECT_FALSE(result.trajectory.has_value());
+  }
+  return result;
+}
+
+TEST(CorridorPlanner, StraightRoadDrivesAtTheSpeedLimit) {
+  RoadScenarioOptions o;
+  o.lead_in = 400.0;  // the corridor's end is a stop: keep it far beyond the horizon
+  o.ego_speed = 10.0;
+  o.speed_limit = 50.0 / 3.6;
+  const auto scenario = makeRoadScenario(o);
+  CorridorPlanner planner;
+  const PlanResult result = planAndCheck(planner, scenario.problem);
+  ASSERT_TRUE(result.ok()) << result.message;
+  const auto& pts = result.trajectory->points;
+  EXPECT_NEAR(pts.back().speed, o.speed_limit, 0.3);
+  for (const auto& p : pts) {
+    EXPECT_LE(p.speed, o.speed_limit + 0.3);  // small finite-horizon overshoot (about 2 %)
+    EXPECT_NEAR(p.position.y(), 0.0, 0.05);  // stays on the reference line
+  }
+}
+
+TEST(CorridorPlanner, StraightRoadAtTheSpeedLimitKeepsIt) {
+  RoadScenarioOptions o;
+  o.lead_in = 400.0;
+  o.ego_speed = o.speed_limit;
+  const auto scenario = makeRoadScenario(o);
+  CorridorPlanner planner;
+  const PlanResult result = planAndCheck(planner, scenario.problem);
+  ASSERT_TRUE(result.ok()) << result.message;
+  for (const auto& p : result.trajectory->points) {
+    EXPECT_NEAR(p.speed, o.speed_limit, 0.05);
+    EXPECT_NEAR(p.acceleration, 0.0, 0.05);
+  }
+}
+
+TEST(CorridorPlanner, CurveLimitsTheSpeedByLateralAcceleration) {
+  RoadScenarioOptions o;
+  o.radius = 40.0;
+  o.lead_in = 30.0;
+  o.speed_limit = 80.0 / 3.6;
+  o.ego_speed = 13.0;
+  const auto scenario = makeRoadScenario(o);
+  CorridorPlanner planner;
+  const PlanResult result = planAndCheck(planner, scenario.problem);
+  ASSERT_TRUE(result.ok()) << result.message;
+  const VehicleParameters& veh = planner.vehicle();
+  const auto& pts = result.trajectory->points;
+  double inCurveMax = 0.0;
+  for (std::size_t k = 1; k + 1 < pts.size(); ++k) {
+    // Lateral acceleration from the curvature of the circle through three consecutive
+    // positions (independent of the trajectory's own curvature field).
+    const Eigen::Vector2d a = pts[k].position - pts[k - 1].position;
+    const Eigen::Vector2d b = pts[k + 1].position - pts[k].position;
+    const Eigen::Vector2d c = pts[k + 1].position - pts[k - 1].position;
+    const double kappa = 2.0 * (a.x() * b.y() - a.y() * b.x()) / (a.norm() * b.norm() * c.norm());
+    EXPECT_LE(pts[k].speed * pts[k].speed * std::abs(kappa), veh.max_lateral_acceleration + 0.15);
+    if (pts[k].position.x() > o.lead_in + 5.0) {
+      inCurveMax = std::max(inCurveMax, pts[k].speed);
+    }
+  }
+  EXPECT_GT(inCurveMax, 0.0) << "the horizon should reach the curve";
+  EXPECT_LT(inCurveMax, 0.6 * o.speed_limit);  // well below the limit of 22 m/s
+}
+
+// Receding horizon: the ego follows each plan for `stride` steps, then replans (warm-started).
+void runClosedLoop(CorridorPlanner& planner, CorridorProblem& problem, int ticks, int stride) {
+  for (int tick = 0; tick < ticks; ++tick) {
+    const PlanResult result = planAndCheck(planner, problem);
+    ASSERT_TRUE(result.ok()) << "tick " << tick << ": " << result.message;
+    const auto& next = result.trajectory->points[static_cast<std::size_t>(stride)];
+    advanceScenario(problem, EgoState{next.position, next.heading, next.speed, next.acceleration,
+                                      next.curvature, next.time});
+  }
+}
+
+TEST(CorridorPlanner, FollowsASlowerLeaderAtTheTimeGap) {
+  RoadScenarioOptions o;
+  o.lead_in = 600.0;
+  o.ego_speed = 50.0 / 3.6;
+  o.leader = true;
+  o.leader_gap = 50.0;
+  o.leader_speed = 30.0 / 3.6;
+  auto scenario = makeRoadScenario(o);
+  CorridorPlanner planner;
+  runClosedLoop(planner, scenario.problem, 100, 2);  // 20 s
+  const PlannerOptions& opt = planner.options();
+  const auto& leader = scenario.problem.leaders.front();
+  // Leader's centre now, from its constant-speed prediction.
+  const double leaderX = leader.poses.front().position.x() -
+                         leader.poses.front().time * o.leader_speed;
+  const double gap = leaderX - 0.5 * leader.length - (scenario.problem.ego.position.x() +
+                                                        0.5 * planner.vehicle().length);
+  EXPECT_NEAR(scenario.problem.ego.speed, o.leader_speed, 0.3);
+  EXPECT_NEAR(gap, opt.standstill_distance + opt.time_gap * o.leader_speed, 1.5);
+}
+
+TEST(CorridorPlanner, StopsAtAStopObject) {
+  RoadScenarioOptions o;
+  o.ego_speed = 10.0;
+  o.stop_at = 30.0;
+  auto scenario = makeRoadScenario(o);
+  CorridorPlanner planner;
+  runClosedLoop(planner, scenario.problem, 50, 2);  // 10 s
+  const EgoState& ego = scenario.problem.ego;
+  EXPECT_LT(ego.speed, 0.05);
+  const double stopX = scenario.problem.stops.front().position.x();
+  const double front = ego.position.x() + 0.5 * planner.vehicle().length;
+  EXPECT_LE(front, stopX - planner.options().stop_margin + 0.02);
+  EXPECT_GT(front, stopX - planner.options().stop_margin - 1.0);  // and does stop near it
+}
+
+TEST(CorridorPlanner, StopBeyondTheHorizonStaysReachable) {
+  RoadScenarioOptions o;
+  o.ego_speed = 50.0 / 3.6;
+  o.stop_at = 90.0;  // not reachable within 5 s at a comfortable deceleration
+  const auto scenario = makeRoadScenario(o);
+  CorridorPlanner planner;
+  const PlanResult result = planAndCheck(planner, scenario.problem);
+  ASSERT_TRUE(result.ok()) << result.message;
+  const auto& last = result.trajectory->points.back();
+  const double stopX = scenario.problem.stops.front().position.x();
+  const double room = stopX - planner.options().stop_margin -
+                      (last.position.x() + 0.5 * planner.vehicle().length);
+  // Terminal condition: the ego can still stop with the stop deceleration.
+  EXPECT_LE(last.speed * last.speed, 2.0 * planner.options().stop_deceleration * room + 1e-3);
+}
+
+TEST(CorridorPlanner, TooNarrowCorridorIsReportedInfeasible) {
+  RoadScenarioOptions o;
+  o.corridor_width = 1.7;  // the vehicle is 1.9 m wide
+  const auto scenario = makeRoadScenario(o);
+  CorridorPlanner planner;
+  const PlanResult result = planAndCheck(planner, scenario.problem);
+  EXPECT_FALSE(result.ok());
+  EXPECT_FALSE(result.trajectory.has_value());
+  EXPECT_EQ(result.status, PlanStatus::kSolverFailed);
+  EXPECT_NE(result.ipopt_status_name, "Solve_Succeeded");
+  EXPECT_FALSE(result.ipopt_status_name.empty());
+  EXPECT_FALSE(result.message.empty());
+}
+
+TEST(CorridorPlanner, OffsetStartReturnsToTheReferenceLine) {
+  RoadScenarioOptions o;
+  o.ego_offset = 0.6;
+  o.corridor_all_lanes = true;
+  const auto scenario = makeRoadScenario(o);
+  CorridorPlanner planner;
+  const PlanResult result = planAndCheck(planner, scenario.problem);
+  ASSERT_TRUE(result.ok()) << result.message;
+  EXPECT_LT(std::abs(result.trajectory->points.back().position.y()), 0.2);
+}
+
+TEST(CorridorPlanner, MalformedInputIsAFailureValue) {
+  CorridorProblem problem;
+  problem.reference = {{0, 0}, {1, 0}};
+  CorridorPlanner planner;
+  const PlanResult result = planner.plan(problem);
+  EXPECT_EQ(result.status, PlanStatus::kInvalidInput);
+  EXPECT_FALSE(result.trajectory.has_value());
+  EXPECT_FALSE(result.message.empty());
+}
+
+TEST(CorridorPlanner, WarmStartNeedsFewerIterationsAndAgrees) {
+  auto scenario = makeRoadScenario(curvedTwoLaneWithLeader());
+  CorridorPlanner planner;
+  const PlanResult first = planAndCheck(planner, scenario.problem);
+  ASSERT_TRUE(first.ok()) << first.message;
+  EXPECT_FALSE(first.warm_started);
+  const auto& next = first.trajectory->points[1];
+  EgoState ego{next.position, next.heading, next.speed, next.acceleration, next.curvature, next.time};
+  advanceScenario(scenario.problem, ego);
+  const PlanResult warm = planAndCheck(planner, scenario.problem);
+  ASSERT_TRUE(warm.ok()) << warm.message;
+  EXPECT_TRUE(warm.warm_started);
+  CorridorPlanner cold;
+  const PlanResult coldResult = planAndCheck(cold, scenario.problem);
+  ASSERT_TRUE(coldResult.ok()) << coldResult.message;
+  EXPECT_LT(warm.iterations, coldResult.iterations);
+  EXPECT_NEAR(warm.cost, coldResult.cost, 1e-3 * std::max(1.0, std::abs(coldResult.cost)));
+  for (std::size_t k = 0; k < warm.trajectory->points.size(); ++k) {
+    EXPECT_NEAR((warm.trajectory->points[k].position - coldResult.trajectory->points[k].position).norm(),
+                0.0, 0.05);
+  }
+}
+
+// Ipopt's derivative checker (first and second order) at the heuristic start of a problem
+// where every term is active: curve, leader, lateral offset, lateral motion.
+TEST(CorridorPlanner, ExactDerivativesPassIpoptsDerivativeChecker) {
+  RoadScenarioOptions o = curvedTwoLaneWithLeader();
+  o.ego_offset = 0.4;
+  o.corridor_all_lanes = true;
+  o.lead_in = 12.0;  // the arc starts right ahead, so curvature derivatives are non-zero
+  const auto scenario = makeRoadScenario(o);
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("planners_derivative_check_" + std::to_string(::getpid()) + ".txt");
+  PlannerOptions options;
+  options.steps = 10;  // the checker is slow (minutes at 50 steps); 10 steps cover every term
+  options.max_iterations = 0;  // only check at the start point
+  options.ipopt_string_options = {{"derivative_test", "second-order"}};
+  options.ipopt_output_file = file.string();
+  options.ipopt_numeric_options = {{"derivative_test_tol", 1e-4},
+                                   {"derivative_test_perturbation", 1e-7}};
+  CorridorPlanner planner({}, options);
+  (void)planner.plan(scenario.problem);
+  std::ifstream in(file);
+  ASSERT_TRUE(in.good()) << "no Ipopt output in " << file;
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string log = text.str();
+  std::filesystem::remove(file);
+  EXPECT_NE(log.find("Starting derivative checker for second derivatives"), std::string::npos);
+  EXPECT_NE(log.find("No errors detected by derivative checker."), std::string::npos) << log.substr(0, 4000);
+  EXPECT_EQ(log.find("Derivative checker detected"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace arbiter::planners
