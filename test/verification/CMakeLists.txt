@@ -1,0 +1,32 @@
+# Verification: graph files, lint, SMT proof, replay, SMT-LIB cross-check (z3 and cvc5 CLIs),
+# and the conformance property of the encoding to the kernel (RapidCheck).
+arbiter_test(verification_tests SOURCES format_test.cpp lint_test.cpp smt_test.cpp
+  LIBRARIES arbiter::verification arbiter::examples)
+
+# A command line with only the verification subcommands, so the CLI tests do not depend on the
+# other modules' subcommands (build/bin/arbiter has them all).
+add_executable(arbiter_verification_cli ${PROJECT_SOURCE_DIR}/tools/src/main.cpp
+  ${PROJECT_SOURCE_DIR}/tools/src/verify_command.cpp ${PROJECT_SOURCE_DIR}/tools/src/export_command.cpp
+  ${PROJECT_SOURCE_DIR}/tools/src/replay_command.cpp ${PROJECT_SOURCE_DIR}/tools/src/lint_command.cpp)
+target_include_directories(arbiter_verification_cli PRIVATE ${PROJECT_SOURCE_DIR}/tools/include)
+target_link_libraries(arbiter_verification_cli PRIVATE arbiter::verification arbiter::examples)
+target_compile_definitions(arbiter_verification_cli PRIVATE ARBITER_HAVE_VERIFICATION=1)
+set_target_properties(arbiter_verification_cli PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/test-bin)
+arbiter_warnings(arbiter_verification_cli)
+arbiter_test(verification_cli_tests SOURCES cli_test.cpp LIBRARIES arbiter::verification)
+add_dependencies(verification_cli_tests arbiter_verification_cli)
+target_compile_definitions(verification_cli_tests PRIVATE
+  ARBITER_VERIFICATION_CLI="$<TARGET_FILE:arbiter_verification_cli>")
+
+if(TARGET arbiter_properties)
+  find_package(rapidcheck CONFIG REQUIRED)
+  set(ARBITER_CONFORMANCE_RC_PARAMS "seed=4242 max_success=120" CACHE STRING
+    "RC_PARAMS of the conformance property run by ctest")
+  add_executable(verification_conformance_tests conformance_test.cpp)
+  target_link_libraries(verification_conformance_tests PRIVATE arbiter::verification arbiter::properties
+    rapidcheck_gtest rapidcheck GTest::gtest GTest::gtest_main)
+  set_target_properties(verification_conformance_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/test-bin)
+  arbiter_warnings(verification_conformance_tests)
+  gtest_discover_tests(verification_conformance_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "RC_PARAMS=${ARBITER_CONFORMANCE_RC_PARAMS}" LABELS properties)
+endif()

@@ -1,0 +1,104 @@
+// The verification subcommands end to end: verify, replay, export, lint (exit codes, files).
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+
+#include "arbiter/verification/format.hpp"
+
+namespace {
+
+namespace ver = arbiter::verification;
+const std::filesystem::path kGraphs = std::filesystem::path(ARBITER_SOURCE_DIR) / "examples" / "graphs";
+
+struct Result {
+  int exit = -1;
+  std::string out;
+};
+
+Result cli(const std::string& args) {
+  const std::string command = std::string(ARBITER_VERIFICATION_CLI) + " " + args + " 2>&1";
+  std::array<char, 4096> buffer{};
+  Result r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return r;
+  while (fgets(buffer.data(), static_cast<int>(buffer.size()), pipe)) r.out += buffer.data();
+  const int status = pclose(pipe);
+  r.exit = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::filesystem::path scratch() {
+  const auto dir = std::filesystem::temp_directory_path() / "arbiter-cli-test";
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+TEST(Cli, VerifyProvesThePaperGraph) {
+  const auto r = cli("verify " + (kGraphs / "paper-automated-driving.json").string());
+  EXPECT_EQ(r.exit, 0) << r.out;
+  EXPECT_NE(r.out.find("all invariants hold"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("I5         holds"), std::string::npos) << r.out;
+}
+
+TEST(Cli, VerifyRejectsABrokenGraphAndReplayShowsIt) {
+  const auto dir = scratch();
+  const auto r = cli("verify " + (kGraphs / "broken-safestop-untrusted.json").string() + " --out " + dir.string());
+  EXPECT_EQ(r.exit, 1) << r.out;
+  const auto file = dir / "broken-safestop-untrusted.I1.replay.json";
+  ASSERT_TRUE(std::filesystem::exists(file)) << r.out;
+  EXPECT_NE(r.out.find("the kernel shows it"), std::string::npos) << r.out;
+  const auto replay = cli("replay " + file.string() + " --trace-out " + (dir / "t.jsonl").string());
+  EXPECT_EQ(replay.exit, 1) << replay.out;
+  EXPECT_NE(replay.out.find("VIOLATION I1"), std::string::npos) << replay.out;
+  EXPECT_NE(replay.out.find("the kernel shows the violation of I1"), std::string::npos) << replay.out;
+  const auto back = cli("replay --trace " + (dir / "t.jsonl").string() + " --graph " +
+                        (kGraphs / "broken-safestop-untrusted.json").string());
+  EXPECT_EQ(back.exit, 0) << back.out;
+  EXPECT_NE(back.out.find("SafeStop"), std::string::npos) << back.out;
+}
+
+TEST(Cli, VerifyJson) {
+  const auto r = cli("verify --json " + (kGraphs / "paper-experiment.json").string());
+  EXPECT_EQ(r.exit, 0) << r.out;
+  EXPECT_NE(r.out.find("\"allHold\": true"), std::string::npos) << r.out;
+}
+
+TEST(Cli, BadInputIsExitTwoWithThePath) {
+  const auto file = scratch() / "bad.json";
+  std::ofstream(file) << R"({"format": "arbiter-graph", "version": 1, "root": {"name": "A", "kind": "prio", "options": []}})";
+  for (const char* command : {"verify ", "lint ", "export --format dot "}) {
+    const auto r = cli(command + file.string());
+    EXPECT_EQ(r.exit, 2) << r.out;
+    EXPECT_NE(r.out.find("root.kind: unknown value \"prio\""), std::string::npos) << r.out;
+  }
+  EXPECT_EQ(cli("verify").exit, 2);
+  EXPECT_EQ(cli("export --format nope " + file.string()).exit, 2);
+}
+
+TEST(Cli, LintExitCodes) {
+  EXPECT_EQ(cli("lint " + (kGraphs / "paper-experiment.json").string()).exit, 0);
+  const auto r = cli("lint " + (kGraphs / "broken-shadowed-fallback.json").string());
+  EXPECT_EQ(r.exit, 1);
+  EXPECT_NE(r.out.find("L002"), std::string::npos) << r.out;
+}
+
+TEST(Cli, ExportFormats) {
+  const auto graph = (kGraphs / "paper-experiment.json").string();
+  const auto json = cli("export --format json " + graph);
+  EXPECT_EQ(json.exit, 0);
+  EXPECT_EQ(json.out, ver::readText(graph));
+  const auto example = cli("export --format json --example experiment");
+  EXPECT_EQ(example.out, ver::readText(graph));
+  const auto dot = cli("export --format dot " + graph);
+  EXPECT_NE(dot.out.find("digraph"), std::string::npos);
+  EXPECT_NE(dot.out.find("style=dashed"), std::string::npos);
+  const auto smt = cli("export --format smtlib " + graph);
+  EXPECT_NE(smt.out.find("(check-sat)"), std::string::npos);
+}
+
+}  // namespace

@@ -1,0 +1,112 @@
+// Conformance of the SMT encoding to the kernel: for random graphs, random states satisfying
+// Inv and random input rows, the real kernel's tick and the encoding evaluated on the same
+// concrete inputs give the same decision and the same next state. And the kill check: an
+// encoding with one kernel rule changed is caught by the same comparison.
+
+#include <gtest/gtest.h>
+#include <rapidcheck.h>
+#include <rapidcheck/gtest.h>
+
+#include <sstream>
+
+#include "arbiter/properties/generators.hpp"
+#include "arbiter/verification/replay.hpp"
+#include "arbiter/verification/smt.hpp"
+
+namespace {
+
+namespace arb = arbiter::arbitration;
+namespace prop = arbiter::properties;
+namespace ver = arbiter::verification;
+
+struct Case {
+  arb::GraphStructure structure;
+  arb::GraphState state;
+  arb::AbstractInputs inputs;
+  double time = 0.0;
+};
+
+rc::Gen<Case> genCase() {
+  return rc::gen::exec([] {
+    prop::ShapeConfig shape;
+    shape.maxNodes = 14;
+    shape.maxDepth = 4;
+    shape.maxWidth = 4;
+    Case c;
+    c.structure = *prop::genGraphStructure(shape);
+    c.state = *prop::genInvState(c.structure);
+    c.inputs = *prop::genInputs(c.structure, shape);
+    // Arbitrators' entries carry the cost of the arbitrator as an option of a cost parent.
+    for (std::size_t i = 0; i < c.structure.size(); ++i) {
+      if (c.structure[i].kind != arb::NodeKind::Behavior) {
+        c.inputs.nodes[i].cost = *rc::gen::element(0.0, 1.0, 2.0, -1.0, 0.5);
+      }
+    }
+    // Whole seconds, before and after the states' activeSince, so the dwell test (K4) is exact.
+    c.time = static_cast<double>(*rc::gen::inRange(0, 13));
+    return c;
+  });
+}
+
+/// "" when the kernel and the encoding agree, else what differs.
+std::string compare(const Case& c, ver::Mutation mutation) {
+  arb::AbstractGraph graph(ver::buildReplayGraph(c.structure), arb::abstractVerifier());
+  graph.restore(c.state);
+  const auto decision = graph.tick(c.inputs, arb::Time{c.time});
+  const auto& trace = graph.trace();
+  const auto after = graph.state();
+  std::vector<std::int32_t> picks(c.structure.size(), -1);
+  for (std::size_t i = 0; i < c.structure.size(); ++i) {
+    if (trace.nodes[i].selection == arb::Selection::RandomDraw) picks[i] = trace.nodes[i].selectedOption;
+  }
+  const auto enc = ver::evaluateEncoding(c.structure, c.state, c.inputs, c.time, picks, mutation);
+  std::ostringstream diff;
+  if (!enc.satisfiable) return "the encoding admits no run with the kernel's random draws";
+  if (enc.decided != decision.decided()) diff << "decided: kernel " << decision.decided() << ", encoding " << enc.decided << "; ";
+  if (enc.leaf != decision.leaf) diff << "leaf: kernel " << decision.leaf << ", encoding " << enc.leaf << "; ";
+  if (enc.next.rootInControl != after.rootInControl) diff << "rootInControl differs; ";
+  for (std::size_t i = 0; i < c.structure.size(); ++i) {
+    if (c.structure[i].kind == arb::NodeKind::Behavior) continue;
+    if (enc.next.activeOption[i] != after.activeOption[i]) {
+      diff << "active(" << c.structure[i].name << "): kernel " << after.activeOption[i] << ", encoding "
+           << enc.next.activeOption[i] << "; ";
+    }
+    if (enc.next.activeSince[i] != after.activeSince[i]) {
+      diff << "since(" << c.structure[i].name << "): kernel " << after.activeSince[i] << ", encoding "
+           << enc.next.activeSince[i] << "; ";
+    }
+    // The arbitrators on the kernel's path were evaluated: their selections must agree.
+    if (after.activeOption[i] >= 0 && enc.selected[i] != trace.nodes[i].selectedOption) {
+      diff << "selected(" << c.structure[i].name << ") differs; ";
+    }
+  }
+  return diff.str();
+}
+
+RC_GTEST_PROP(Conformance, KernelTickEqualsEncoding, ()) {
+  const auto c = *genCase();
+  const auto diff = compare(c, ver::Mutation::None);
+  RC_ASSERT(diff == std::string());
+}
+
+// Kill check: each mutant must be told apart from the kernel by the conformance comparison.
+class KillCheck : public ::testing::TestWithParam<ver::Mutation> {};
+
+TEST_P(KillCheck, MutatedEncodingIsCaught) {
+  const auto mutation = GetParam();
+  bool caught = false;
+  const auto result = rc::check("mutant agrees with the kernel", [&] {
+    const auto c = *genCase();
+    const bool agrees = compare(c, mutation).empty();
+    if (!agrees) caught = true;
+    RC_ASSERT(agrees);
+  });
+  EXPECT_FALSE(result);
+  EXPECT_TRUE(caught);
+}
+
+INSTANTIATE_TEST_SUITE_P(Mutants, KillCheck,
+                         ::testing::Values(ver::Mutation::IgnoreCommitment, ver::Mutation::IgnoreHysteresis,
+                                           ver::Mutation::SequenceNoAdvance));
+
+}  // namespace

@@ -1,0 +1,179 @@
+// Graph files, replay files and trace lines (docs/graph-format.md).
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "arbiter/verification/format.hpp"
+#include "arbiter/verification/replay.hpp"
+#include "example_graphs.hpp"
+
+namespace {
+
+namespace arb = arbiter::arbitration;
+namespace ver = arbiter::verification;
+
+const std::filesystem::path kGraphs = std::filesystem::path(ARBITER_SOURCE_DIR) / "examples" / "graphs";
+
+void expectSame(const arb::GraphStructure& a, const arb::GraphStructure& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    SCOPED_TRACE("node " + std::to_string(i));
+    EXPECT_EQ(a[i].name, b[i].name);
+    EXPECT_EQ(a[i].kind, b[i].kind);
+    EXPECT_EQ(a[i].parent, b[i].parent);
+    EXPECT_EQ(a[i].indexInParent, b[i].indexInParent);
+    EXPECT_EQ(a[i].depth, b[i].depth);
+    EXPECT_EQ(a[i].children, b[i].children);
+    EXPECT_EQ(a[i].flags, b[i].flags);
+    EXPECT_EQ(a[i].weight, b[i].weight);
+    EXPECT_EQ(a[i].contracts, b[i].contracts);
+    EXPECT_EQ(a[i].hysteresis, b[i].hysteresis);
+    EXPECT_EQ(a[i].minDwell, b[i].minDwell);
+    EXPECT_EQ(a[i].seed, b[i].seed);
+  }
+}
+
+// examples/graphs/*.json are generated from the code; ARBITER_UPDATE_EXAMPLES=1 rewrites them.
+TEST(ExampleGraphs, CommittedFilesAreTheDescribedGraphs) {
+  const bool update = std::getenv("ARBITER_UPDATE_EXAMPLES") != nullptr;
+  for (const auto& g : arbiter::test::exampleGraphs()) {
+    SCOPED_TRACE(g.file);
+    const auto text = ver::writeGraph(g.structure);
+    const auto path = kGraphs / g.file;
+    if (update) std::ofstream(path, std::ios::binary) << text;
+    ASSERT_TRUE(std::filesystem::exists(path)) << "run with ARBITER_UPDATE_EXAMPLES=1 to write it";
+    EXPECT_EQ(ver::readText(path), text) << "regenerate with ARBITER_UPDATE_EXAMPLES=1";
+    expectSame(ver::readGraphFile(path), g.structure);
+  }
+}
+
+TEST(GraphFormat, RandomAndCostSettingsRoundTrip) {
+  arb::GraphStructure s(4);
+  s[0] = {"R", arb::NodeKind::Random, -1, -1, 0, {1, 2}, {}, 1.0, {}, 0.0, 0.0, 18446744073709551615ull};
+  s[1] = {"a", arb::NodeKind::Behavior, 0, 0, 1, {}, arb::OptionFlag::Interruptable, 2.5, arb::Contracts::lastResort(), 0, 0, 0};
+  s[2] = {"C", arb::NodeKind::Cost, 0, 1, 1, {3}, {}, 0.125, {}, 1.5, 0.25, 0};
+  s[3] = {"b", arb::NodeKind::Behavior, 2, 0, 2, {}, {}, 1.0, {.alwaysInvocable = false, .neverCommits = true}, 0, 0, 0};
+  expectSame(ver::parseGraph(ver::writeGraph(s)), s);
+}
+
+struct Malformed {
+  const char* json;
+  const char* where;
+  const char* problem;
+};
+
+TEST(GraphFormat, MalformedFilesNameThePathAndTheProblem) {
+  const std::string head = R"({"format": "arbiter-graph", "version": 1, "root": )";
+  const std::vector<Malformed> cases{
+      {R"({"format": "arbiter-graph", "version": 1)", "", "not valid JSON at line 1"},
+      {R"({"version": 1, "root": {}})", "", "missing key \"format\""},
+      {R"({"format": "arbiter-graph", "version": 2, "root": {}})", "version", "unsupported version 2"},
+      {R"({"format": "arbiter-graph", "version": 1})", "", "missing key \"root\""},
+      {"K{\"name\": \"A\", \"kind\": \"priorty\", \"options\": []}}", "root.kind", "unknown value \"priorty\""},
+      {"K{\"name\": \"A\", \"kind\": \"priority\"}}", "root", "missing key \"options\""},
+      {"K{\"name\": \"A\", \"kind\": \"priority\", \"options\": [{\"name\": \"b\", \"kind\": \"behavior\"}, "
+       "{\"name\": \"c\", \"kind\": \"behavior\", \"contracts\": [\"trusted\", \"alwaysInvokable\"]}]}}",
+       "root.options[1].contracts[1]", "unknown contract \"alwaysInvokable\""},
+      {"K{\"name\": \"A\", \"kind\": \"sequence\", \"options\": [{\"name\": \"b\", \"kind\": \"behavior\", "
+       "\"flags\": [\"interruptable\"]}]}}",
+       "root.options[0].flags[0]", "a sequence step cannot be interruptable"},
+      {"K{\"name\": \"A\", \"kind\": \"random\", \"seed\": -3, \"options\": []}}", "root.seed", "non-negative integer"},
+      {"K{\"name\": \"A\", \"kind\": \"random\", \"options\": [{\"name\": \"b\", \"kind\": \"behavior\", \"weight\": 0}]}}",
+       "root.options[0].weight", "finite and > 0"},
+      {"K{\"name\": \"A\", \"kind\": \"priority\", \"hysteresis\": 1, \"options\": []}}", "root.hysteresis",
+       "only meaningful for a cost arbitrator"},
+      {"K{\"name\": \"A\", \"kind\": \"cost\", \"hysteresis\": -1, \"options\": []}}", "root.hysteresis", "finite and >= 0"},
+      {"K{\"name\": \"\", \"kind\": \"behavior\"}}", "root.name", "non-empty name"},
+      {"K{\"name\": \"b\", \"kind\": \"behavior\", \"options\": []}}", "root.options", "a behavior has no options"},
+      {"K{\"name\": \"b\", \"kind\": \"behavior\", \"colour\": \"red\"}}", "root", "unknown key \"colour\""},
+      {"K{\"name\": 7, \"kind\": \"behavior\"}}", "root.name", "expected a string, found a number"},
+  };
+  for (const auto& c : cases) {
+    std::string text = c.json;
+    if (!text.empty() && text[0] == 'K') text = head + text.substr(1);
+    SCOPED_TRACE(text);
+    try {
+      (void)ver::parseGraph(text, "g.json");
+      ADD_FAILURE() << "no error";
+    } catch (const ver::FormatError& e) {
+      EXPECT_EQ(e.where(), c.where) << e.what();
+      EXPECT_NE(e.problem().find(c.problem), std::string::npos) << e.what();
+      EXPECT_EQ(e.file(), "g.json");
+    }
+  }
+}
+
+TEST(GraphFormat, UnreadableFileIsAFormatError) {
+  EXPECT_THROW((void)ver::readGraphFile("/nonexistent/graph.json"), ver::FormatError);
+}
+
+TEST(ReplayFormat, RoundTripAndRun) {
+  ver::ReplayFile r;
+  r.structure = arb::describe(*arbiter::examples::experimentGraph());
+  r.state = ver::initialState(r.structure);
+  r.invariant = "I1";
+  r.description = "a test";
+  arb::AbstractInputs in;
+  in.nodes.resize(r.structure.size());
+  in.nodes[1].invocation = true;  // ParkNearGoal
+  in.nodes[3].cost = std::numeric_limits<double>::quiet_NaN();
+  in.nodes[4].fault = arb::Fault::CommandThrows;
+  r.ticks.push_back({0.5, in});
+  arb::AbstractInputs second;
+  second.nodes.resize(r.structure.size());
+  second.nodes[6].invocation = true;  // SafeStop
+  r.ticks.push_back({1.0, second});
+  const auto text = ver::writeReplay(r);
+  const auto back = ver::parseReplay(text);
+  EXPECT_EQ(ver::writeReplay(back), text);
+  EXPECT_EQ(back.state, r.state);
+  EXPECT_TRUE(std::isnan(back.ticks[0].inputs.nodes[3].cost));
+  EXPECT_EQ(back.ticks[0].inputs.nodes[4].fault, arb::Fault::CommandThrows);
+  const auto run = ver::runReplay(back);
+  ASSERT_EQ(run.size(), 2u);
+  EXPECT_EQ(run[0].trace.selectedLeaf, 1);
+  EXPECT_TRUE(run[0].violations.empty());
+  EXPECT_TRUE(run[1].after.rootInControl);
+}
+
+TEST(ReplayFormat, InputRowsNameTheirNodes) {
+  const auto g = ver::writeGraph(arb::describe(*arbiter::examples::experimentGraph()));
+  const std::string text = R"({"format": "arbiter-replay", "version": 1, "graph": )" + g +
+                           R"(, "ticks": [{"time": 0, "inputs": [{"node": 1, "name": "FollowEgoLane"}]}]})";
+  try {
+    (void)ver::parseReplay(text, "r.json");
+    ADD_FAILURE() << "no error";
+  } catch (const ver::FormatError& e) {
+    EXPECT_EQ(e.where(), "ticks[0].inputs[0].name");
+    EXPECT_NE(e.problem().find("node 1 is 'ParkNearGoal'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(TraceFormat, JsonLinesRoundTrip) {
+  const auto s = arb::describe(*arbiter::examples::automatedDrivingGraph());
+  arb::AbstractGraph graph(ver::buildReplayGraph(s), arb::abstractVerifier());
+  arb::AbstractInputs in;
+  in.nodes.resize(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    in.nodes[i].invocation = i % 3 == 0;
+    in.nodes[i].commitment = i % 2 == 0;
+    in.nodes[i].accepted = i % 5 != 0;
+    in.nodes[i].cost = static_cast<double>(i % 4);
+  }
+  for (int t = 0; t < 3; ++t) {
+    (void)graph.tick(in, arb::Time{0.1 * t});
+    const auto line = ver::writeTraceLine(graph.trace());
+    EXPECT_EQ(line.find('\n'), std::string::npos);
+    const auto back = ver::parseTraceLine(line);
+    EXPECT_EQ(ver::writeTraceLine(back), line);
+    EXPECT_EQ(back.nodes.size(), s.size());
+    EXPECT_EQ(back.selectedLeaf, graph.trace().selectedLeaf);
+    in.nodes[4].accepted = !in.nodes[4].accepted;
+  }
+  EXPECT_THROW((void)ver::parseTraceLine("{\"tick\": \"x\"}", "t.jsonl", 3), ver::FormatError);
+}
+
+}  // namespace

@@ -1,0 +1,172 @@
+// The SMT proof: the paper's graphs verify; every broken example fails with the right
+// invariant and a counterexample that the real kernel replays; the SMT-LIB export gives the
+// same verdicts in the z3 and cvc5 command lines.
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "arbiter/verification/format.hpp"
+#include "arbiter/verification/replay.hpp"
+#include "arbiter/verification/smt.hpp"
+#include "example_graphs.hpp"
+
+namespace {
+
+namespace arb = arbiter::arbitration;
+namespace ver = arbiter::verification;
+using Verdict = ver::CheckResult::Verdict;
+
+std::set<std::string> violated(const ver::VerifyReport& r) {
+  std::set<std::string> out;
+  for (const auto& c : r.results) {
+    if (c.verdict == Verdict::Violated) out.insert(c.id);
+  }
+  return out;
+}
+
+TEST(Smt, PaperGraphsHold) {
+  for (const auto& g : arbiter::test::exampleGraphs()) {
+    if (!g.violated.empty()) continue;
+    SCOPED_TRACE(g.file);
+    const auto report = ver::verifySmt(g.structure);
+    for (const auto& c : report.results) {
+      SCOPED_TRACE(c.id + ": " + c.detail);
+      if (c.id == "I6") {
+        EXPECT_EQ(c.verdict, Verdict::NotChecked);
+      } else {
+        EXPECT_EQ(c.verdict, Verdict::Holds);
+      }
+    }
+  }
+}
+
+TEST(Smt, BrokenGraphsFailWithTheRightInvariantAndReplayInTheKernel) {
+  for (const auto& g : arbiter::test::exampleGraphs()) {
+    if (g.violated.empty()) continue;
+    SCOPED_TRACE(g.file);
+    const auto report = ver::verifySmt(g.structure);
+    auto expected = std::set<std::string>(g.violated.begin(), g.violated.end());
+    auto got = violated(report);
+    got.erase("I2-witness");  // the shadowed fallback also has no witness
+    EXPECT_EQ(got, expected);
+    for (const auto& c : report.results) {
+      if (c.verdict != Verdict::Violated || !c.counterexample) continue;
+      SCOPED_TRACE(c.id + ": " + c.detail);
+      const auto replay = ver::parseReplay(ver::writeReplay(ver::replayOf(g.structure, c)));
+      const auto run = ver::runReplay(replay);
+      ASSERT_EQ(run.size(), 1u);
+      bool shown = false;
+      for (const auto& v : run[0].violations) shown = shown || v.invariant == c.id;
+      EXPECT_TRUE(shown) << "the kernel does not show the violation";
+    }
+  }
+}
+
+TEST(Smt, CounterexamplesAreShrunk) {
+  for (const auto& g : arbiter::test::exampleGraphs()) {
+    if (g.file != "broken-no-safestop.json") continue;
+    const auto report = ver::verifySmt(g.structure);
+    const auto& i1 = report.results[1];
+    ASSERT_EQ(i1.id, "I1");
+    ASSERT_TRUE(i1.counterexample);
+    // Nothing is needed for "no decision" but an empty state and no invocable behavior.
+    EXPECT_FALSE(i1.counterexample->state.rootInControl);
+    for (const auto& v : i1.counterexample->inputs.nodes) {
+      EXPECT_FALSE(v.invocation);
+      EXPECT_FALSE(v.commitment);
+      EXPECT_EQ(v.fault, arb::Fault::None);
+    }
+  }
+}
+
+TEST(Smt, MutatedEncodingIsNotTheKernel) {
+  // Commitment ignored: an active lane change keeps control in the kernel, not in the mutant.
+  const auto s = arb::describe(*arbiter::examples::experimentGraph());
+  auto state = ver::initialState(s);
+  state.rootInControl = true;
+  state.activeOption[0] = 1;  // UrbanDriving
+  state.activeOption[2] = 1;  // ChangeLaneLeft
+  arb::AbstractInputs in;
+  in.nodes.resize(s.size());
+  in.nodes[3].invocation = true;   // FollowEgoLane
+  in.nodes[4].commitment = true;   // ChangeLaneLeft, committed
+  in.nodes[4].cost = 5.0;
+  const auto real = ver::evaluateEncoding(s, state, in, 1.0, {});
+  const auto mutant = ver::evaluateEncoding(s, state, in, 1.0, {}, ver::Mutation::IgnoreCommitment);
+  ASSERT_TRUE(real.satisfiable);
+  ASSERT_TRUE(mutant.satisfiable);
+  EXPECT_EQ(real.leaf, 4);
+  EXPECT_EQ(mutant.leaf, 3);
+}
+
+// ----- SMT-LIB export, answered by the z3 and cvc5 command lines -----------------------------
+
+std::string run(const std::string& command) {
+  std::array<char, 4096> buffer{};
+  std::string out;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return out;
+  while (fgets(buffer.data(), static_cast<int>(buffer.size()), pipe)) out += buffer.data();
+  pclose(pipe);
+  return out;
+}
+
+/// id -> "sat"/"unsat" from the echo/check-sat output.
+std::map<std::string, std::string> answers(const std::string& output) {
+  std::map<std::string, std::string> out;
+  std::istringstream in(output);
+  std::string line;
+  std::string id;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    if (line.front() == '"') line = line.substr(1, line.size() - 2);
+    if (line == "sat" || line == "unsat" || line == "unknown") {
+      out[id] = line;
+    } else {
+      id = line;
+    }
+  }
+  return out;
+}
+
+bool onPath(const char* tool) { return !run(std::string("command -v ") + tool).empty(); }
+
+TEST(SmtLib, Z3AndCvc5AgreeWithTheInProcessCheck) {
+  if (!onPath("z3") || !onPath("cvc5")) GTEST_SKIP() << "z3 or cvc5 command line missing (Debian packages z3, cvc5)";
+  const auto dir = std::filesystem::temp_directory_path() / "arbiter-smtlib-test";
+  std::filesystem::create_directories(dir);
+  for (const auto& g : arbiter::test::exampleGraphs()) {
+    SCOPED_TRACE(g.file);
+    const auto file = dir / (g.file + ".smt2");
+    std::ofstream(file) << ver::exportSmtlib(g.structure);
+    const auto z3 = answers(run("z3 " + file.string()));
+    const auto cvc5 = answers(run("cvc5 --incremental " + file.string()));
+    EXPECT_EQ(z3, cvc5);
+    const auto report = ver::verifySmt(g.structure, {.shrink = false});
+    for (const auto& c : report.results) {
+      if (c.id == "I6") continue;
+      SCOPED_TRACE(c.id);
+      // The export splits I3-I5 per arbitrator ("I5:<node>") and I2 into reach and shadow parts:
+      // an invariant holds iff every part is unsat (the witness: iff it is sat).
+      bool holds = true;
+      std::size_t parts = 0;
+      for (const auto& [id, answer] : z3) {
+        const bool part = id == c.id || id.rfind(c.id + ":", 0) == 0 || (c.id == "I2" && id == "I2-shadow");
+        if (!part) continue;
+        ++parts;
+        holds = holds && answer == (c.id == "I2-witness" ? "sat" : "unsat");
+      }
+      EXPECT_GT(parts, 0u);
+      EXPECT_EQ(holds, c.verdict == Verdict::Holds);
+    }
+  }
+}
+
+}  // namespace

@@ -1,0 +1,52 @@
+#pragma once
+// Static lint of a graph structure: structural findings before any solver runs, each with a
+// stable id (docs/verification.md lists them).
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "arbiter/arbitration/describe.hpp"
+#include "arbiter/arbitration/trace.hpp"
+
+namespace arbiter::verification {
+
+namespace arb = arbiter::arbitration;
+
+enum class Severity : std::uint8_t { Warning, Error };
+std::string_view toString(Severity s) noexcept;
+
+struct Finding {
+  std::string id;          ///< stable id, e.g. "L001"
+  Severity severity = Severity::Error;
+  std::int32_t node = -1;  ///< the node concerned (index), -1 for the whole graph
+  std::string message;
+};
+
+/// Ids: L001 no last resort at the end of the root; L002 fallback shadowed by a last resort;
+/// L003 fallback behind an always-invocable non-interruptable option; L004 option that can
+/// never be selected; L005 one behavior instance in two places (live graphs); L006 duplicate
+/// names; L007 empty arbitrator.
+std::vector<Finding> lint(const arb::GraphStructure& structure);
+
+/// Lints a live graph: L005 when a node instance appears twice, else lint(describe(root)).
+template <typename Env, typename Cmd>
+std::vector<Finding> lintGraph(arb::Node<Env, Cmd>& root) {
+  try {
+    return lint(arb::describe(root));
+  } catch (const std::invalid_argument& e) {
+    return {Finding{"L005", Severity::Error, -1, e.what()}};
+  }
+}
+
+/// The designated fallback F: the root's last option, or, if that is an arbitrator, the
+/// behavior reached by following last options down from it. -1 if the root has no options.
+std::int32_t fallbackOf(const arb::GraphStructure& structure);
+
+/// A last resort per section 7: always invocable, trusted and no-throw.
+bool isLastResort(const arb::NodeInfo& node) noexcept;
+
+bool hasErrors(const std::vector<Finding>& findings) noexcept;
+
+}  // namespace arbiter::verification

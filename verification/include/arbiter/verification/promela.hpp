@@ -1,0 +1,129 @@
+#pragma once
+// Promela model of an arbitration graph under docs/semantics.md, for the SPIN model checker.
+//
+// One tick of the kernel is one `atomic` block of straight-line code generated per node (no
+// interpreter): conditions, verdicts and dwell clocks are inputs chosen lazily, only when the
+// tick's logic reads them, and held fixed for the rest of the tick (S1, S2). Cost and random
+// choices are free choices among the accepted applicable candidates: with free costs and
+// positive weights every candidate can win a tick, so this is exact per tick (docs/verification.md).
+// At the end of a tick the model computes one flag per property and prints one
+// machine-readable line per tick, so a trail replays into a trace of the real kernel.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "arbiter/arbitration/abstract.hpp"
+#include "arbiter/arbitration/state.hpp"
+#include "arbiter/arbitration/trace.hpp"
+
+namespace arbiter::verification {
+
+/// A property of the Promela model, checked as one LTL formula.
+struct PromelaProperty {
+  std::string name;         ///< LTL block name, e.g. "I3_commitment"
+  std::string invariant;    ///< the invariant of docs/semantics.md it checks (I1 ... I5)
+  std::string description;  ///< what it says, in words
+  bool expectViolation = false;  ///< true for witnesses: SPIN must find a run (e.g. fallback reachable)
+};
+
+struct PromelaOptions {
+  /// Replace every option of the root by a free behavior that respects the option's declared
+  /// contracts, and let the context drop the root's state between ticks (compositional mode:
+  /// the model of one arbitrator in any context).
+  bool freeOptions = false;
+  /// Check I1 and I2 (they concern the root of the whole graph: off for the compositional
+  /// model of an arbitrator below the root).
+  bool checkRootInvariants = true;
+  /// When set, inputs are not chosen but read from this table, one row per tick, and the
+  /// model runs for that many ticks (for simulation and conformance). Costs are then compared
+  /// exactly (fixed point, 1e-6) instead of chosen freely. Random arbitrators stay free.
+  std::optional<std::vector<arbitration::AbstractInputs>> table;
+  /// The state the model starts from (default: the initial state, nothing in control).
+  std::optional<arbitration::GraphState> initialState;
+  /// A title for the header comment.
+  std::string title;
+};
+
+struct PromelaModel {
+  std::string text;                          ///< the .pml file
+  std::vector<PromelaProperty> properties;   ///< the LTL blocks it contains, in order
+  arbitration::GraphStructure structure;     ///< the graph the model is of (after freeOptions)
+};
+
+/// The structure of one arbitrator's compositional model: `arbitrator` as root with every
+/// option replaced by a behavior carrying the option's flags, weight and contracts (an option
+/// that is itself an arbitrator gets the contracts its structure guarantees, see
+/// guaranteedContracts). Throws std::invalid_argument if `arbitrator` is a behavior.
+arbitration::GraphStructure isolateArbitrator(const arbitration::GraphStructure& structure, std::int32_t arbitrator);
+
+/// Contracts a sub-graph guarantees by its structure alone: always invocable if (priority,
+/// cost, random) some option is, or (sequence) its first step is; never commits if every
+/// option never commits (sequence: every step); no other contract is derived.
+arbitration::Contracts guaranteedContracts(const arbitration::GraphStructure& structure, std::int32_t node);
+
+/// Generates the model. Throws std::invalid_argument for an invalid structure.
+PromelaModel toPromela(const arbitration::GraphStructure& structure, const PromelaOptions& options = {});
+
+/// One tick as the model printed it: the state before, the inputs it read, the decision.
+struct ModelTick {
+  arbitration::GraphState before;            ///< activeOption and rootInControl (no times, no rng)
+  std::vector<arbitration::LeafInputs> inputs;  ///< by node index; values not read stay false
+  std::vector<std::int32_t> selected;        ///< per arbitrator: the option selected in the tick, -1 none
+  std::vector<bool> evaluated;               ///< per node: was evaluated in the tick
+  bool dwellRunning = false;
+  std::vector<bool> dwell;                   ///< per node: the dwell input of cost arbitrators
+  bool contextDropped = false;               ///< compositional mode: the context reset the root after the tick
+  std::int32_t winner = -1;                  ///< behavior whose command was handed out, -1 none
+};
+
+/// Parses the ARBITER lines the model prints (from `spin -t` or a simulation run).
+/// Throws std::invalid_argument on a malformed line, naming it.
+std::vector<ModelTick> parseModelOutput(const std::string& output, const arbitration::GraphStructure& structure);
+
+/// Turns model ticks into inputs for the real kernel: the conditions and verdicts as read, and
+/// costs chosen so that every cost arbitrator of the tick picks what the model picked (solved
+/// as difference constraints). Returns std::nullopt if no such costs exist.
+std::optional<std::vector<arbitration::AbstractInputs>> kernelInputsFor(const std::vector<ModelTick>& ticks,
+                                                                       const arbitration::GraphStructure& structure);
+
+}  // namespace arbiter::verification
+
+namespace arbiter::verification {
+
+/// The verdict of SPIN on one property of a model.
+struct SpinResult {
+  std::string property;
+  std::string invariant;
+  bool expectViolation = false;
+  bool violated = false;         ///< pan reported errors (its exit code is 0 either way)
+  bool passed = false;           ///< violated == expectViolation
+  std::uint64_t states = 0;      ///< states stored
+  std::uint64_t transitions = 0;
+  double memoryMb = 0.0;         ///< pan's total actual memory usage
+  double seconds = 0.0;          ///< wall time of pan for this property
+  std::vector<ModelTick> trail;  ///< the run SPIN found, when violated
+  std::string error;             ///< set when SPIN itself could not run; then passed is false
+};
+
+struct SpinOptions {
+  std::string workDir;       ///< where model.pml, pan and trails are written (created)
+  int timeoutSeconds = 300;  ///< per pan run
+  int hashBits = 20;         ///< pan -w
+};
+
+/// Runs `spin -a`, compiles pan at -O0 and checks every property of the model; for a violation
+/// it replays the trail with `spin -t` and parses the run. Throws std::runtime_error when spin
+/// or the C compiler is missing or fails on the model.
+std::vector<SpinResult> runSpin(const PromelaModel& model, const SpinOptions& options);
+
+/// Runs the model in SPIN's simulation mode (a table model runs its rows) and parses its ticks.
+std::vector<ModelTick> simulate(const PromelaModel& model, const std::string& workDir, int seed = 1);
+
+/// Runs model ticks through the real kernel (the abstract graph of `structure`, started from the
+/// first tick's state) and returns the kernel's winner per tick (-1: no decision). A tick after
+/// a compositional context drop restarts from the initial state.
+std::vector<std::int32_t> replayInKernel(const arbitration::GraphStructure& structure, const std::vector<ModelTick>& ticks);
+
+}  // namespace arbiter::verification

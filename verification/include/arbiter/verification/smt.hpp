@@ -1,0 +1,107 @@
+#pragma once
+// The SMT encoding of one tick of docs/semantics.md (z3), the inductive proof of the
+// structural invariant Inv and of I1-I5, counterexamples with greedy shrinking, the SMT-LIB
+// export, and a concrete evaluation of the encoding for the conformance check. z3 stays in
+// src/smt.cpp: nothing here includes z3++.h.
+//
+// Free variables of one tick (exactly the AbstractInputs of the abstract graph):
+//   per behavior i: inv_i, com_i (a throwing condition counts as false), acc_i (the verdict),
+//                   ok_i (its command was computed without throwing);
+//   per option o of a cost arbitrator: cost_o (Real) and costOk_o (the estimate is not NaN);
+//   per random arbitrator: pick_A (which admissible candidate the draws end on);
+//   the time t. State: rootInControl, active_A (Int, -1 = none), since_A (Real).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "arbiter/arbitration/abstract.hpp"
+#include "arbiter/arbitration/state.hpp"
+#include "arbiter/arbitration/trace.hpp"
+#include "arbiter/verification/format.hpp"
+
+namespace arbiter::verification {
+
+namespace arb = arbiter::arbitration;
+
+/// A deliberate change of one kernel rule in the encoding, for the kill check: the
+/// conformance property must notice it.
+enum class Mutation : std::uint8_t {
+  None,
+  IgnoreCommitment,     ///< A3 without commitment: applicable = invocable
+  IgnoreHysteresis,     ///< K3 without the hysteresis margin
+  SequenceNoAdvance,    ///< Q3: a committed sequence never advances
+};
+
+struct EncodingOptions {
+  Mutation mutation = Mutation::None;
+  /// Assume the declared contracts (C1, C2, C4) of every behavior.
+  bool assumeContracts = true;
+  /// Shrink counterexamples greedily.
+  bool shrink = true;
+};
+
+/// One concrete tick: a state satisfying Inv, the inputs and the time.
+struct Counterexample {
+  arb::GraphState state;
+  arb::AbstractInputs inputs;  ///< behaviors: conditions, verdict, fault; cost options: cost
+  double time = 0.0;
+  std::vector<std::int32_t> randomPicks;  ///< per node: the pick of a random arbitrator, -1 otherwise
+  std::string detail;                     ///< which node and rule the violation concerns
+};
+
+struct CheckResult {
+  std::string id;      ///< "Inv", "I1" ... "I5", "I2-witness", "I6"
+  std::string title;
+  enum class Verdict : std::uint8_t { Holds, Violated, NotChecked } verdict = Verdict::NotChecked;
+  std::string engine = "smt";
+  double seconds = 0.0;
+  std::string detail;
+  std::optional<Counterexample> counterexample;
+};
+
+struct VerifyReport {
+  std::vector<CheckResult> results;
+  double encodeSeconds = 0.0;
+  std::size_t variables = 0;
+  std::size_t assertions = 0;
+  [[nodiscard]] bool allHold() const noexcept {
+    for (const auto& r : results) {
+      if (r.verdict == CheckResult::Verdict::Violated) return false;
+    }
+    return true;
+  }
+};
+
+std::string_view toString(CheckResult::Verdict v) noexcept;
+
+/// Proves Inv inductive and I1-I5 (plus the witness that the fallback can be selected) for
+/// every state satisfying Inv. Throws std::invalid_argument on an invalid structure.
+VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptions& options = {});
+
+/// The same queries as SMT-LIB 2 (one (check-sat) per check, between push/pop, each announced
+/// by (echo "<id>")). unsat answers "holds", except for I2-witness where sat does.
+std::string exportSmtlib(const arb::GraphStructure& structure, const EncodingOptions& options = {});
+
+/// What the encoding says one tick does, from a concrete state, inputs and time.
+struct EncodedStep {
+  bool satisfiable = false;           ///< false: no run of the encoding has these inputs (and picks)
+  bool decided = false;
+  std::int32_t leaf = -1;             ///< the behavior whose command is handed out
+  std::vector<std::int32_t> selected; ///< per node: selected option of an arbitrator (-1 none)
+  arb::GraphState next;               ///< rootInControl, activeOption and activeSince (rng untouched)
+};
+
+/// Evaluates the encoding on concrete values. `randomPicks` (per node, -1 = free) fixes the
+/// random arbitrators' choices; contracts are not assumed here (the step is defined for all
+/// inputs). Costs of options are read from `inputs.nodes[option].cost` (NaN: costOk false).
+EncodedStep evaluateEncoding(const arb::GraphStructure& structure, const arb::GraphState& state,
+                             const arb::AbstractInputs& inputs, double time,
+                             const std::vector<std::int32_t>& randomPicks, Mutation mutation = Mutation::None);
+
+/// A replay file of a counterexample (graph inline, or by `graphFile` if not empty).
+ReplayFile replayOf(const arb::GraphStructure& structure, const CheckResult& result, const std::string& graphFile = {});
+
+}  // namespace arbiter::verification

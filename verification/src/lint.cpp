@@ -1,0 +1,147 @@
+#include "arbiter/verification/lint.hpp"
+
+#include <map>
+
+namespace arbiter::verification {
+
+namespace {
+
+std::string quoted(const arb::NodeInfo& n) { return "'" + n.name + "'"; }
+
+std::string missingContracts(const arb::Contracts& c) {
+  std::string text;
+  const auto add = [&](bool on, const char* name) {
+    if (on) return;
+    text += (text.empty() ? "" : ", ") + std::string(name);
+  };
+  add(c.alwaysInvocable, "alwaysInvocable");
+  add(c.trusted, "trusted");
+  add(c.noThrow, "noThrow");
+  return text;
+}
+
+std::int32_t nestedLastResort(const arb::GraphStructure& s, std::int32_t i) {
+  const auto& n = s[static_cast<std::size_t>(i)];
+  if (n.kind == arb::NodeKind::Behavior) return isLastResort(n) ? i : -1;
+  for (const auto c : n.children) {
+    const auto found = nestedLastResort(s, c);
+    if (found >= 0) return found;
+  }
+  return -1;
+}
+
+}  // namespace
+
+std::string_view toString(Severity s) noexcept { return s == Severity::Error ? "error" : "warning"; }
+
+bool isLastResort(const arb::NodeInfo& node) noexcept {
+  return node.kind == arb::NodeKind::Behavior && node.contracts.alwaysInvocable && node.contracts.trusted &&
+         node.contracts.noThrow;
+}
+
+bool hasErrors(const std::vector<Finding>& findings) noexcept {
+  for (const auto& f : findings) {
+    if (f.severity == Severity::Error) return true;
+  }
+  return false;
+}
+
+std::int32_t fallbackOf(const arb::GraphStructure& s) {
+  if (s.empty() || s[0].children.empty()) return -1;
+  std::int32_t i = s[0].children.back();
+  while (!s[static_cast<std::size_t>(i)].children.empty()) i = s[static_cast<std::size_t>(i)].children.back();
+  return s[static_cast<std::size_t>(i)].kind == arb::NodeKind::Behavior ? i : -1;
+}
+
+std::vector<Finding> lint(const arb::GraphStructure& s) {
+  std::vector<Finding> out;
+  if (s.empty()) {
+    out.push_back({"L001", Severity::Error, -1, "the graph has no nodes"});
+    return out;
+  }
+  const auto& root = s[0];
+
+  // L001: a trusted, always-invocable, no-throw behavior ends the root (section 11).
+  if (root.kind != arb::NodeKind::Priority) {
+    out.push_back({"L001", Severity::Error, 0,
+                   "the root " + quoted(root) + " is a " + std::string(arb::toString(root.kind)) +
+                       ", not a priority arbitrator ending in a last resort (SafeStop)"});
+  } else if (root.children.empty()) {
+    out.push_back({"L001", Severity::Error, 0, "the root " + quoted(root) + " has no options, so no last resort"});
+  } else {
+    const auto last = root.children.back();
+    const auto& f = s[static_cast<std::size_t>(last)];
+    if (f.kind != arb::NodeKind::Behavior) {
+      const auto nested = nestedLastResort(s, last);
+      out.push_back({"L001", Severity::Error, last,
+                     "the root's last option " + quoted(f) + " is a " + std::string(arb::toString(f.kind)) +
+                         " arbitrator, not a last-resort behavior" +
+                         (nested >= 0 ? "; the last resort " + quoted(s[static_cast<std::size_t>(nested)]) +
+                                            " is nested under it, where its arbitrator may prefer another option"
+                                      : "")});
+    } else if (!isLastResort(f)) {
+      out.push_back({"L001", Severity::Error, last,
+                     "the root's last option " + quoted(f) + " is no last resort: it does not declare " +
+                         missingContracts(f.contracts)});
+    }
+  }
+
+  // L002 / L003 / L004: options that shadow what follows them in a priority arbitrator.
+  const auto fallback = fallbackOf(s);
+  for (std::size_t a = 0; a < s.size(); ++a) {
+    const auto& n = s[a];
+    if (n.kind != arb::NodeKind::Priority) continue;
+    std::int32_t shadowing = -1;
+    for (std::size_t k = 0; k < n.children.size(); ++k) {
+      const auto c = n.children[k];
+      const auto& o = s[static_cast<std::size_t>(c)];
+      const bool isFallback = a == 0 && k + 1 == n.children.size() && c == fallback;
+      if (shadowing >= 0) {
+        const auto& by = s[static_cast<std::size_t>(shadowing)];
+        if (isFallback) {
+          out.push_back({"L002", Severity::Error, c,
+                         "the fallback " + quoted(o) + " is shadowed by " + quoted(by) +
+                             ", a last resort before it: " + quoted(by) + " is always applicable and accepted" +
+                             (by.flags.interruptable() ? "" : " and, once active, held"),
+                         });
+        } else {
+          out.push_back({"L004", Severity::Warning, c,
+                         "option " + quoted(o) + " of " + quoted(n) + " can never be selected: the last resort " +
+                             quoted(by) + " before it is always applicable and accepted"});
+        }
+        continue;
+      }
+      if (isLastResort(o) && !(a == 0 && k + 1 == n.children.size())) {
+        shadowing = c;
+      } else if (a == 0 && o.kind == arb::NodeKind::Behavior && o.contracts.alwaysInvocable && !o.flags.interruptable() &&
+                 !isFallback) {
+        out.push_back({"L003", Severity::Warning, c,
+                       "option " + quoted(o) + " of the root is always invocable and not interruptable: every option "
+                       "after it, the fallback included, is reached only when its command fails"});
+      }
+    }
+  }
+
+  // L006: duplicate names (traces and replay files name nodes).
+  std::map<std::string, std::int32_t> first;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const auto [it, inserted] = first.emplace(s[i].name, static_cast<std::int32_t>(i));
+    if (!inserted) {
+      out.push_back({"L006", Severity::Warning, static_cast<std::int32_t>(i),
+                     "the name " + quoted(s[i]) + " is used by nodes " + std::to_string(it->second) + " and " +
+                         std::to_string(i) + "; traces and replay files become ambiguous"});
+    }
+  }
+
+  // L007: empty arbitrators never decide.
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i].kind != arb::NodeKind::Behavior && s[i].children.empty()) {
+      out.push_back({"L007", Severity::Warning, static_cast<std::int32_t>(i),
+                     "the " + std::string(arb::toString(s[i].kind)) + " arbitrator " + quoted(s[i]) +
+                         " has no options: it is never invocable and never decides"});
+    }
+  }
+  return out;
+}
+
+}  // namespace arbiter::verification

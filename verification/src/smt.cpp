@@ -1,0 +1,872 @@
+// The SMT encoding of one tick (docs/verification.md, "The encoding"). The only file that
+// includes z3++.h.
+//
+// Linear by construction: every node and every decision of an arbitrator gets one fresh
+// constant, tied to its definition by one equation; no term is copied into another.
+
+#include "arbiter/verification/smt.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include <z3++.h>
+
+#include "arbiter/verification/lint.hpp"
+
+namespace arbiter::verification {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// ----- exact rationals of doubles -----------------------------------------------------------
+
+std::string timesTwo(std::string digits) {
+  int carry = 0;
+  for (auto it = digits.rbegin(); it != digits.rend(); ++it) {
+    const int d = (*it - '0') * 2 + carry;
+    *it = static_cast<char>('0' + d % 10);
+    carry = d / 10;
+  }
+  if (carry) digits.insert(digits.begin(), static_cast<char>('0' + carry));
+  return digits;
+}
+
+/// The exact value of a finite double as an SMT real.
+z3::expr realOf(z3::context& ctx, double x) {
+  if (!std::isfinite(x)) throw std::invalid_argument("smt: non-finite real value");
+  if (x == std::floor(x) && std::fabs(x) < 1e15) return ctx.real_val(std::to_string(static_cast<long long>(x)).c_str());
+  int exponent = 0;
+  const double mantissa = std::frexp(x, &exponent);  // x = mantissa * 2^exponent, 0.5 <= |m| < 1
+  auto m = static_cast<long long>(std::ldexp(mantissa, 53));
+  exponent -= 53;
+  std::string num = std::to_string(m < 0 ? -m : m);
+  std::string den = "1";
+  for (; exponent > 0; --exponent) num = timesTwo(num);
+  for (; exponent < 0; ++exponent) den = timesTwo(den);
+  const std::string text = (m < 0 ? "-" : "") + num + "/" + den;
+  return ctx.real_val(text.c_str());
+}
+
+double doubleOf(const z3::expr& value) {
+  if (value.is_numeral()) {
+    const std::string text = value.get_decimal_string(20);
+    return std::strtod(text.c_str(), nullptr);
+  }
+  return 0.0;
+}
+
+// ----- the encoding ---------------------------------------------------------------------------
+
+struct Named {
+  z3::expr expr;
+  std::string description;
+  std::int32_t node = -1;  ///< the arbitrator the violation concerns (export splits by it), -1 none
+};
+
+class Encoding {
+ public:
+  Encoding(z3::context& ctx, const arb::GraphStructure& s, Mutation mutation)
+      : ctx_(ctx), s_(s), mutation_(mutation), now(ctx.real_const("t")), rootInControl(ctx.bool_const("rootInControl")),
+        rootInControlNext(ctx.bool_const("next.rootInControl")) {
+    declared_.push_back(now.decl());
+    declared_.push_back(rootInControl.decl());
+    declared_.push_back(rootInControlNext.decl());
+    const auto n = s.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      Node node;
+      const auto id = std::to_string(i);
+      node.w = boolVar("wasActive." + id);
+      node.inv = boolVar("INV." + id);
+      node.com = boolVar("COM." + id);
+      node.cmt = boolVar("CMT." + id);
+      node.app = boolVar("APP." + id);
+      node.acc = boolVar("ACC." + id);
+      node.onNew = boolVar("onNewPath." + id);
+      node.wNext = boolVar("next.inControl." + id);
+      if (isLeaf(i)) {
+        node.in.inv = boolVar("in.inv." + id);
+        node.in.com = boolVar("in.com." + id);
+        node.in.acc = boolVar("in.acc." + id);
+        node.in.ok = boolVar("in.ok." + id);
+      } else {
+        node.active = intVar("state.active." + id);
+        node.since = realVar("state.since." + id);
+        node.sel = intVar("sel." + id);
+        node.activeNext = intVar("next.active." + id);
+        node.sinceNext = realVar("next.since." + id);
+      }
+      if (s[i].parent >= 0 && s[static_cast<std::size_t>(s[i].parent)].kind == arb::NodeKind::Cost) {
+        node.in.cost = realVar("in.cost." + id);
+        node.in.costOk = boolVar("in.costOk." + id);
+      }
+      if (s[i].kind == arb::NodeKind::Random) node.in.pick = intVar("in.pick." + id);
+      nodes_.push_back(std::move(node));
+    }
+    for (std::size_t i = 0; i < n; ++i) define(i);
+    defineNext();
+  }
+
+  // --- inputs and state, as plain z3 constants ---
+  struct Inputs {
+    std::optional<z3::expr> inv, com, acc, ok, cost, costOk, pick;
+  };
+  struct Node {
+    std::optional<z3::expr> w, inv, com, cmt, app, acc, onNew, wNext;
+    std::optional<z3::expr> active, since, sel, activeNext, sinceNext;
+    Inputs in;
+    // per option of this arbitrator (filled by define): held_k, cand_k, costed_k, eff_k (spec)
+    std::vector<z3::expr> held, cand, costed, effSpec;
+    std::optional<z3::expr> heldOk, committedSeq;
+  };
+
+  z3::context& ctx_;
+  const arb::GraphStructure& s_;
+  Mutation mutation_;
+  z3::expr now;
+  z3::expr rootInControl;
+  z3::expr rootInControlNext;
+  std::vector<Node> nodes_;
+  std::vector<z3::expr> step;        // definitions and admissibility of random picks
+  std::vector<z3::expr> contracts;   // C1, C2, C4 as input assumptions
+  std::vector<z3::expr> invariant;   // Inv of the state before the tick
+  std::vector<z3::expr> invariantNext;
+  std::vector<z3::func_decl> declared_;
+
+  [[nodiscard]] bool isLeaf(std::size_t i) const { return s_[i].kind == arb::NodeKind::Behavior; }
+  [[nodiscard]] const Node& node(std::int32_t i) const { return nodes_[static_cast<std::size_t>(i)]; }
+  [[nodiscard]] std::int32_t child(std::size_t i, std::size_t k) const { return s_[i].children[k]; }
+  [[nodiscard]] z3::expr decided() const { return *nodes_[0].onNew; }
+
+  z3::expr intVal(std::int64_t v) { return ctx_.int_val(static_cast<int64_t>(v)); }
+
+ private:
+  z3::expr boolVar(const std::string& name) {
+    auto e = ctx_.bool_const(name.c_str());
+    declared_.push_back(e.decl());
+    return e;
+  }
+  z3::expr intVar(const std::string& name) {
+    auto e = ctx_.int_const(name.c_str());
+    declared_.push_back(e.decl());
+    return e;
+  }
+  z3::expr realVar(const std::string& name) {
+    auto e = ctx_.real_const(name.c_str());
+    declared_.push_back(e.decl());
+    return e;
+  }
+  // A fresh constant equal to `value` (one equation per definition keeps the encoding linear).
+  z3::expr fresh(const std::string& name, const z3::expr& value) {
+    z3::expr c = value.is_bool() ? boolVar(name) : value.is_int() ? intVar(name) : realVar(name);
+    step.push_back(c == value);
+    return c;
+  }
+  z3::expr anyOf(const std::vector<z3::expr>& items) {
+    z3::expr_vector v(ctx_);
+    for (const auto& e : items) v.push_back(e);
+    return items.empty() ? ctx_.bool_val(false) : items.size() == 1 ? items[0] : z3::mk_or(v);
+  }
+  z3::expr allOf(const std::vector<z3::expr>& items) {
+    z3::expr_vector v(ctx_);
+    for (const auto& e : items) v.push_back(e);
+    return items.empty() ? ctx_.bool_val(true) : items.size() == 1 ? items[0] : z3::mk_and(v);
+  }
+
+  void define(std::size_t i) {
+    const auto& info = s_[i];
+    Node& n = nodes_[i];
+    const auto id = std::to_string(i);
+    const std::size_t count = info.children.size();
+
+    // G1: in control before the tick.
+    if (info.parent < 0) {
+      step.push_back(*n.w == rootInControl);
+    } else {
+      const Node& p = nodes_[static_cast<std::size_t>(info.parent)];
+      step.push_back(*n.w == (*p.w && *p.active == intVal(info.indexInParent)));
+    }
+
+    if (isLeaf(i)) {
+      step.push_back(*n.inv == *n.in.inv);
+      step.push_back(*n.com == *n.in.com);
+      step.push_back(*n.acc == (info.contracts.trusted ? *n.in.ok : (*n.in.ok && *n.in.acc)));  // V1, V2
+      if (info.contracts.alwaysInvocable) contracts.push_back(*n.in.inv);   // C1
+      if (info.contracts.neverCommits) contracts.push_back(!*n.in.com);     // C2
+      if (info.contracts.noThrow) contracts.push_back(*n.in.ok);            // C4
+    } else {
+      // G1 / Inv: an arbitrator in control has a valid active option, every other has none.
+      invariant.push_back(z3::implies(*n.w, *n.active >= 0 && *n.active < intVal(static_cast<std::int64_t>(count))));
+      invariant.push_back(z3::implies(!*n.w, *n.active == -1));
+
+      std::vector<z3::expr> childInv;
+      std::vector<z3::expr> childApp;
+      for (std::size_t k = 0; k < count; ++k) {
+        childInv.push_back(*node(child(i, k)).inv);
+        childApp.push_back(*node(child(i, k)).app);
+      }
+      // A1
+      if (info.kind == arb::NodeKind::Sequence) {
+        step.push_back(*n.inv == (count > 0 ? childInv[0] : ctx_.bool_val(false)));
+      } else {
+        step.push_back(*n.inv == anyOf(childInv));
+      }
+      // A2 / Q1
+      if (info.kind == arb::NodeKind::Sequence) {
+        std::vector<z3::expr> cases;
+        for (std::size_t k = 0; k < count; ++k) {
+          const auto& step_k = node(child(i, k));
+          z3::expr go = *step_k.cmt;
+          if (mutation_ != Mutation::SequenceNoAdvance && k + 1 < count) go = go || childInv[k + 1];
+          cases.push_back(*n.active == intVal(static_cast<std::int64_t>(k)) && go);
+        }
+        step.push_back(*n.com == anyOf(cases));
+      } else {
+        step.push_back(*n.com == (*n.active != -1 && anyOf(childApp)));
+      }
+      defineSelection(i);
+      step.push_back(*n.acc == (*n.sel != -1));  // A6
+    }
+    // A3
+    if (mutation_ == Mutation::IgnoreCommitment) {
+      step.push_back(*n.cmt == ctx_.bool_val(false));
+    } else {
+      step.push_back(*n.cmt == (*n.w && *n.com));
+    }
+    step.push_back(*n.app == (*n.cmt || *n.inv));
+    (void)id;
+  }
+
+  void defineSelection(std::size_t i) {
+    const auto& info = s_[i];
+    Node& n = nodes_[i];
+    const auto id = std::to_string(i);
+    const std::size_t count = info.children.size();
+    if (count == 0) {
+      step.push_back(*n.sel == -1);
+      n.heldOk = ctx_.bool_val(false);
+      n.committedSeq = ctx_.bool_val(false);
+      return;
+    }
+    if (info.kind == arb::NodeKind::Sequence) {
+      // Q2-Q4
+      n.committedSeq = fresh("seqCommitted." + id, *n.active != -1 && *n.com);
+      z3::expr chain = intVal(-1);
+      for (std::size_t k = count; k-- > 0;) {
+        const auto& cur = node(child(i, k));
+        const auto kk = static_cast<std::int64_t>(k);
+        z3::expr advance = intVal(-1);
+        if (k + 1 < count && mutation_ != Mutation::SequenceNoAdvance) {
+          advance = z3::ite(*node(child(i, k + 1)).acc, intVal(kk + 1), intVal(-1));
+        }
+        const z3::expr branch = z3::ite(*cur.cmt, z3::ite(*cur.acc, intVal(kk), intVal(-1)), advance);
+        chain = fresh("seqAt." + id + "." + std::to_string(k), z3::ite(*n.active == intVal(kk), branch, chain));
+      }
+      const auto& first = node(child(i, 0));
+      const z3::expr entry = z3::ite(*first.inv && *first.acc, intVal(0), intVal(-1));
+      step.push_back(*n.sel == z3::ite(*n.committedSeq, chain, entry));
+      n.heldOk = ctx_.bool_val(false);
+      return;
+    }
+
+    // A4: the held option; K4: dwell.
+    std::optional<z3::expr> dwell;
+    if (info.kind == arb::NodeKind::Cost) {
+      dwell = fresh("dwell." + id, now - *n.since < realOf(ctx_, info.minDwell));
+    }
+    std::vector<z3::expr> heldAccepted;
+    for (std::size_t k = 0; k < count; ++k) {
+      const auto& o = node(child(i, k));
+      const auto& oi = s_[static_cast<std::size_t>(child(i, k))];
+      const z3::expr isActive = *n.active == intVal(static_cast<std::int64_t>(k));
+      z3::expr held = oi.flags.interruptable() ? ctx_.bool_val(false) : (isActive && *o.cmt);
+      if (dwell) held = held || (isActive && *dwell && *o.app);
+      n.held.push_back(fresh("held." + id + "." + std::to_string(k), held));
+      heldAccepted.push_back(n.held.back() && *o.acc);
+      n.cand.push_back(fresh("cand." + id + "." + std::to_string(k), *o.app && *o.acc));
+    }
+    n.heldOk = fresh("heldOk." + id, anyOf(heldAccepted));
+
+    z3::expr rest = intVal(-1);
+    switch (info.kind) {
+      case arb::NodeKind::Priority: {  // P1
+        for (std::size_t k = count; k-- > 0;) {
+          rest = fresh("first." + id + "." + std::to_string(k),
+                       z3::ite(n.cand[k], intVal(static_cast<std::int64_t>(k)), rest));
+        }
+        break;
+      }
+      case arb::NodeKind::Cost: {  // K1-K3
+        z3::expr best = intVal(-1);
+        z3::expr bestCost = ctx_.real_val(0);
+        const z3::expr h = realOf(ctx_, info.hysteresis);
+        for (std::size_t k = 0; k < count; ++k) {
+          const auto& o = node(child(i, k));
+          const auto kk = static_cast<std::int64_t>(k);
+          const z3::expr isActive = *n.active == intVal(kk);
+          n.costed.push_back(fresh("costed." + id + "." + std::to_string(k), n.cand[k] && *o.in.costOk));
+          n.effSpec.push_back(fresh("eff." + id + "." + std::to_string(k), *o.in.cost - z3::ite(isActive, h, ctx_.real_val(0))));
+          const z3::expr eff = mutation_ == Mutation::IgnoreHysteresis ? *o.in.cost : n.effSpec.back();
+          const z3::expr take = fresh("take." + id + "." + std::to_string(k),
+                                      n.costed[k] && (best == -1 || eff < bestCost || (eff == bestCost && isActive)));
+          best = fresh("best." + id + "." + std::to_string(k), z3::ite(take, intVal(kk), best));
+          bestCost = fresh("bestCost." + id + "." + std::to_string(k), z3::ite(take, eff, bestCost));
+        }
+        rest = best;
+        break;
+      }
+      case arb::NodeKind::Random: {  // R2-R3: the draws end on some admissible candidate
+        const z3::expr any = fresh("anyCand." + id, anyOf(n.cand));
+        std::vector<z3::expr> picks;
+        for (std::size_t k = 0; k < count; ++k) picks.push_back(*n.in.pick == intVal(static_cast<std::int64_t>(k)) && n.cand[k]);
+        step.push_back(z3::implies(any, anyOf(picks)));
+        rest = z3::ite(any, *n.in.pick, intVal(-1));
+        break;
+      }
+      default: break;
+    }
+    step.push_back(*n.sel == z3::ite(*n.heldOk, *n.active, rest));
+  }
+
+  void defineNext() {
+    // D1, G2
+    step.push_back(*nodes_[0].onNew == (*nodes_[0].app && *nodes_[0].acc));
+    step.push_back(rootInControlNext == *nodes_[0].onNew);
+    for (std::size_t i = 0; i < s_.size(); ++i) {
+      const auto& info = s_[i];
+      Node& n = nodes_[i];
+      if (info.parent >= 0) {
+        const Node& p = nodes_[static_cast<std::size_t>(info.parent)];
+        step.push_back(*n.onNew == (*p.onNew && *p.sel == intVal(info.indexInParent)));
+        step.push_back(*n.wNext == (*p.wNext && *p.activeNext == intVal(info.indexInParent)));
+      } else {
+        step.push_back(*n.wNext == rootInControlNext);
+      }
+      if (isLeaf(i)) continue;
+      step.push_back(*n.activeNext == z3::ite(*n.onNew, *n.sel, intVal(-1)));
+      step.push_back(*n.sinceNext ==
+                     z3::ite(*n.onNew && !(*n.w && *n.active == *n.sel), now, *n.since));
+      const auto count = static_cast<std::int64_t>(info.children.size());
+      invariantNext.push_back(z3::implies(*n.wNext, *n.activeNext >= 0 && *n.activeNext < intVal(count)));
+      invariantNext.push_back(z3::implies(!*n.wNext, *n.activeNext == -1));
+    }
+  }
+
+ public:
+  // ----- properties: each a list of violations (one per node/rule), any of them true = violated
+
+  std::vector<Named> violationsI1() {
+    std::vector<Named> v;
+    v.push_back({!decided(), "the tick has no decision (D1)"});
+    for (std::size_t i = 0; i < s_.size(); ++i) {
+      if (isLeaf(i)) v.push_back({*nodes_[i].onNew && !*nodes_[i].acc, "the command of '" + s_[i].name + "' is handed out but not accepted"});
+    }
+    return v;
+  }
+
+  std::vector<Named> violationsI2Reach(std::int32_t fallback) {
+    const auto& root = s_[0];
+    std::vector<z3::expr> othersFail;
+    for (std::size_t k = 0; k + 1 < root.children.size(); ++k) {
+      const auto& o = node(root.children[k]);
+      othersFail.push_back(!(*o.app && *o.acc));
+    }
+    return {{allOf(othersFail) && !*node(fallback).onNew,
+             "every option of the root before '" + s_[static_cast<std::size_t>(root.children.back())].name +
+                 "' is not applicable or fails, yet the fallback '" + s_[static_cast<std::size_t>(fallback)].name +
+                 "' is not selected"}};
+  }
+
+  /// The most favourable inputs for the fallback: every other behavior as inactive as its
+  /// contracts allow, the fallback as ready as possible.
+  z3::expr minimalInputs(std::int32_t fallback) {
+    std::vector<z3::expr> fix;
+    for (std::size_t i = 0; i < s_.size(); ++i) {
+      if (!isLeaf(i)) continue;
+      const auto& in = nodes_[i].in;
+      const auto& c = s_[i].contracts;
+      if (static_cast<std::int32_t>(i) == fallback) {
+        fix.push_back(*in.inv && *in.com && *in.acc && *in.ok);
+      } else {
+        fix.push_back(*in.inv == ctx_.bool_val(c.alwaysInvocable));
+        fix.push_back(!*in.com);
+        fix.push_back(!*in.acc);
+        fix.push_back(*in.ok == ctx_.bool_val(c.noThrow));
+      }
+    }
+    return allOf(fix);
+  }
+
+  std::vector<Named> violationsI3() {
+    std::vector<Named> v;
+    for (std::size_t i = 0; i < s_.size(); ++i) {
+      if (isLeaf(i)) continue;
+      const auto& n = nodes_[i];
+      for (std::size_t k = 0; k < s_[i].children.size(); ++k) {
+        const auto c = child(i, k);
+        const auto& o = node(c);
+        const auto kk = intVal(static_cast<std::int64_t>(k));
+        if (s_[static_cast<std::size_t>(c)].flags.interruptable()) continue;
+        z3::expr premise = *n.active == kk && *o.cmt && *o.acc;
+        if (s_[i].kind == arb::NodeKind::Sequence) premise = premise && *n.committedSeq;
+        v.push_back({premise && *n.sel != kk, "'" + s_[i].name + "' does not keep its committed, accepted, non-interruptable option '" +
+                                                  s_[static_cast<std::size_t>(c)].name + "'", static_cast<std::int32_t>(i)});
+      }
+    }
+    return v;
+  }
+
+  std::vector<Named> violationsI4() {
+    std::vector<Named> v;
+    v.push_back({decided() && !*nodes_[0].app, "the root decides without being applicable"});
+    for (std::size_t i = 0; i < s_.size(); ++i) {
+      if (isLeaf(i)) continue;
+      const auto& n = nodes_[i];
+      for (std::size_t k = 0; k < s_[i].children.size(); ++k) {
+        const auto c = child(i, k);
+        const auto kk = intVal(static_cast<std::int64_t>(k));
+        v.push_back({*n.sel == kk && !*node(c).app,
+                     "'" + s_[i].name + "' selects '" + s_[static_cast<std::size_t>(c)].name + "', which is not applicable", static_cast<std::int32_t>(i)});
+        v.push_back({*n.sel == kk && !*node(c).acc,
+                     "'" + s_[i].name + "' selects '" + s_[static_cast<std::size_t>(c)].name + "', which is not accepted", static_cast<std::int32_t>(i)});
+      }
+      if (s_[i].kind == arb::NodeKind::Sequence && !s_[i].children.empty()) {
+        v.push_back({!*n.committedSeq && *n.sel != -1 && (*n.sel != 0 || !*node(child(i, 0)).inv),
+                     "the sequence '" + s_[i].name + "' is entered other than through an invocable first step (Q2)", static_cast<std::int32_t>(i)});
+      }
+    }
+    return v;
+  }
+
+  std::vector<Named> violationsI5() {
+    std::vector<Named> v;
+    for (std::size_t i = 0; i < s_.size(); ++i) {
+      if (isLeaf(i) || s_[i].children.empty()) continue;
+      const auto& n = nodes_[i];
+      const auto count = s_[i].children.size();
+      const std::string name = "'" + s_[i].name + "'";
+      switch (s_[i].kind) {
+        case arb::NodeKind::Priority:
+          for (std::size_t k = 0; k < count; ++k) {
+            std::vector<z3::expr> earlier(n.cand.begin(), n.cand.begin() + static_cast<std::ptrdiff_t>(k));
+            v.push_back({*n.sel == intVal(static_cast<std::int64_t>(k)) && !n.held[k] && anyOf(earlier),
+                         name + " selects option " + std::to_string(k) + " although an earlier option is applicable and accepted (P1)", static_cast<std::int32_t>(i)});
+          }
+          v.push_back({*n.sel == -1 && anyOf(n.cand), name + " fails although an option is applicable and accepted (P1)", static_cast<std::int32_t>(i)});
+          break;
+        case arb::NodeKind::Cost:
+          for (std::size_t k = 0; k < count; ++k) {
+            const auto kk = static_cast<std::int64_t>(k);
+            std::vector<z3::expr> better;
+            for (std::size_t j = 0; j < count; ++j) {
+              if (j == k) continue;
+              const auto jj = static_cast<std::int64_t>(j);
+              const z3::expr beats = n.effSpec[j] < n.effSpec[k] ||
+                                     (n.effSpec[j] == n.effSpec[k] &&
+                                      (*n.active == intVal(jj) || (*n.active != intVal(kk) && ctx_.bool_val(j < k))));
+              better.push_back(n.costed[j] && beats);
+            }
+            v.push_back({*n.sel == intVal(kk) && !n.held[k] && (!n.costed[k] || anyOf(better)),
+                         name + " selects option " + std::to_string(k) +
+                             " although it is not the cheapest costed option by K3 (hysteresis, tie rule)", static_cast<std::int32_t>(i)});
+          }
+          v.push_back({*n.sel == -1 && anyOf(n.costed), name + " fails although an option is applicable, accepted and costed (K1)", static_cast<std::int32_t>(i)});
+          break;
+        case arb::NodeKind::Random:
+          for (std::size_t k = 0; k < count; ++k) {
+            v.push_back({*n.sel == intVal(static_cast<std::int64_t>(k)) && !n.held[k] && !n.cand[k],
+                         name + " draws option " + std::to_string(k) + ", which is no applicable accepted candidate (R2)", static_cast<std::int32_t>(i)});
+          }
+          v.push_back({*n.sel == -1 && anyOf(n.cand), name + " fails although a candidate is applicable and accepted (R3)", static_cast<std::int32_t>(i)});
+          break;
+        case arb::NodeKind::Sequence:
+          v.push_back({*n.w && *n.committedSeq && *n.onNew && *n.sel != *n.active && *n.sel != *n.active + 1,
+                       name + " stays in control, committed, but its position neither stays nor grows by one (Q3)", static_cast<std::int32_t>(i)});
+          break;
+        default: break;
+      }
+    }
+    return v;
+  }
+
+  // ----- concrete values ------------------------------------------------------------------
+
+  /// Equalities fixing the state, inputs, time and (where >= 0) random picks.
+  z3::expr fix(const Counterexample& ce) {
+    std::vector<z3::expr> f;
+    f.push_back(rootInControl == ctx_.bool_val(ce.state.rootInControl));
+    f.push_back(now == realOf(ctx_, ce.time));
+    for (std::size_t i = 0; i < s_.size(); ++i) {
+      const auto& n = nodes_[i];
+      if (n.active) {
+        f.push_back(*n.active == intVal(ce.state.activeOption[i]));
+        f.push_back(*n.since == realOf(ctx_, ce.state.activeSince[i]));
+      }
+      const auto& v = ce.inputs.nodes[i];
+      if (n.in.inv) {
+        f.push_back(*n.in.inv == ctx_.bool_val(v.invocation && v.fault != arb::Fault::InvocationThrows));
+        f.push_back(*n.in.com == ctx_.bool_val(v.commitment && v.fault != arb::Fault::CommitmentThrows));
+        f.push_back(*n.in.acc == ctx_.bool_val(v.accepted));
+        f.push_back(*n.in.ok == ctx_.bool_val(v.fault != arb::Fault::CommandThrows));
+      }
+      if (n.in.cost) {
+        f.push_back(*n.in.costOk == ctx_.bool_val(!std::isnan(v.cost)));
+        // +-inf compare like very large finite costs; the encoding's reals are finite.
+        const double c = std::isnan(v.cost) ? 0.0 : std::isinf(v.cost) ? std::copysign(1e300, v.cost) : v.cost;
+        f.push_back(*n.in.cost == realOf(ctx_, c));
+      }
+      if (n.in.pick && i < ce.randomPicks.size() && ce.randomPicks[i] >= 0) f.push_back(*n.in.pick == intVal(ce.randomPicks[i]));
+    }
+    return allOf(f);
+  }
+
+  Counterexample extract(const z3::model& m) {
+    Counterexample ce;
+    const auto n = s_.size();
+    ce.state.activeOption.assign(n, -1);
+    ce.state.activeSince.assign(n, 0.0);
+    for (const auto& info : s_) ce.state.rng.push_back(info.seed);
+    ce.inputs.nodes.resize(n);
+    ce.randomPicks.assign(n, -1);
+    ce.state.rootInControl = m.eval(rootInControl, true).is_true();
+    ce.time = doubleOf(m.eval(now, true));
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto& nd = nodes_[i];
+      if (nd.active) {
+        ce.state.activeOption[i] = m.eval(*nd.active, true).get_numeral_int();
+        ce.state.activeSince[i] = doubleOf(m.eval(*nd.since, true));
+      }
+      auto& v = ce.inputs.nodes[i];
+      if (nd.in.inv) {
+        v.invocation = m.eval(*nd.in.inv, true).is_true();
+        v.commitment = m.eval(*nd.in.com, true).is_true();
+        v.accepted = m.eval(*nd.in.acc, true).is_true();
+        v.fault = m.eval(*nd.in.ok, true).is_true() ? arb::Fault::None : arb::Fault::CommandThrows;
+      }
+      if (nd.in.cost) {
+        v.cost = m.eval(*nd.in.costOk, true).is_true() ? doubleOf(m.eval(*nd.in.cost, true))
+                                                      : std::numeric_limits<double>::quiet_NaN();
+      }
+      if (nd.in.pick) ce.randomPicks[i] = m.eval(*nd.in.pick, true).get_numeral_int();
+    }
+    return ce;
+  }
+
+  std::string declarations() const {
+    std::ostringstream out;
+    for (const auto& d : declared_) out << d << '\n';
+    return out.str();
+  }
+  [[nodiscard]] std::size_t variableCount() const noexcept { return declared_.size(); }
+};
+
+// ----- checking ------------------------------------------------------------------------------
+
+z3::expr disjunction(z3::context& ctx, const std::vector<Named>& v) {
+  z3::expr_vector items(ctx);
+  for (const auto& n : v) items.push_back(n.expr);
+  return v.empty() ? ctx.bool_val(false) : z3::mk_or(items);
+}
+
+std::string describeViolation(const z3::model& m, const std::vector<Named>& v) {
+  std::string text;
+  for (const auto& n : v) {
+    if (m.eval(n.expr, true).is_true()) {
+      if (!text.empty()) text += "; ";
+      text += n.description;
+      if (text.size() > 400) break;
+    }
+  }
+  return text;
+}
+
+struct Checker {
+  z3::context& ctx;
+  Encoding& enc;
+  z3::solver& solver;
+  const EncodingOptions& options;
+
+  /// Does `violation` hold for the concrete tick `ce` (inputs fixed, picks as given)?
+  bool holdsFor(const z3::expr& violation, const Counterexample& ce) {
+    solver.push();
+    solver.add(enc.fix(ce));
+    solver.add(violation);
+    const bool sat = solver.check() == z3::sat;
+    solver.pop();
+    return sat;
+  }
+
+  /// Greedy shrinking: one input (or the state) at a time towards "nothing happens", kept
+  /// while the violation remains.
+  Counterexample shrink(const z3::expr& violation, Counterexample ce) {
+    if (!holdsFor(violation, ce)) return ce;  // not concrete in doubles: keep the model as is
+    const auto tryChange = [&](const std::function<void(Counterexample&)>& change) {
+      Counterexample candidate = ce;
+      change(candidate);
+      if (holdsFor(violation, candidate)) ce = std::move(candidate);
+    };
+    const auto& s = enc.s_;
+    tryChange([&](Counterexample& c) {
+      c.state.rootInControl = false;
+      c.state.activeOption.assign(s.size(), -1);
+    });
+    tryChange([&](Counterexample& c) { c.state.activeSince.assign(s.size(), 0.0); });
+    tryChange([&](Counterexample& c) { c.time = 0.0; });
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (s[i].kind == arb::NodeKind::Behavior) {
+        tryChange([&](Counterexample& c) { c.inputs.nodes[i].invocation = false; });
+        tryChange([&](Counterexample& c) { c.inputs.nodes[i].commitment = false; });
+        tryChange([&](Counterexample& c) { c.inputs.nodes[i].accepted = true; });
+        tryChange([&](Counterexample& c) { c.inputs.nodes[i].fault = arb::Fault::None; });
+      }
+      if (!std::isfinite(ce.inputs.nodes[i].cost) || ce.inputs.nodes[i].cost != 0.0) {
+        tryChange([&](Counterexample& c) { c.inputs.nodes[i].cost = 0.0; });
+      }
+    }
+    return ce;
+  }
+
+  void run(CheckResult& result, const std::vector<Named>& violations, bool expectSat = false) {
+    const auto t0 = Clock::now();
+    const z3::expr violation = disjunction(ctx, violations);
+    solver.push();
+    solver.add(violation);
+    const auto answer = solver.check();
+    if (answer == z3::unknown) {
+      solver.pop();
+      result.verdict = CheckResult::Verdict::NotChecked;
+      result.detail = "the solver answered unknown: " + solver.reason_unknown();
+      result.seconds += since(t0);
+      return;
+    }
+    const bool sat = answer == z3::sat;
+    if (expectSat) {
+      if (sat) {
+        Counterexample w = enc.extract(solver.get_model());
+        w.detail = "witness";
+        result.counterexample.reset();
+        result.verdict = CheckResult::Verdict::Holds;
+      } else {
+        result.verdict = CheckResult::Verdict::Violated;
+      }
+      solver.pop();
+      result.seconds += since(t0);
+      return;
+    }
+    if (!sat) {
+      solver.pop();
+      if (result.verdict != CheckResult::Verdict::Violated) result.verdict = CheckResult::Verdict::Holds;
+      result.seconds += since(t0);
+      return;
+    }
+    Counterexample ce = enc.extract(solver.get_model());
+    solver.pop();
+    if (options.shrink) ce = shrink(violation, ce);
+    // Describe the (shrunk) violation from a model of the concrete tick.
+    solver.push();
+    solver.add(enc.fix(ce));
+    solver.add(violation);
+    if (solver.check() == z3::sat) ce.detail = describeViolation(solver.get_model(), violations);
+    solver.pop();
+    result.verdict = CheckResult::Verdict::Violated;
+    result.detail = ce.detail;
+    result.counterexample = std::move(ce);
+    result.seconds += since(t0);
+  }
+};
+
+void addAll(z3::solver& solver, const std::vector<z3::expr>& items) {
+  for (const auto& e : items) solver.add(e);
+}
+
+z3::expr conjunction(z3::context& ctx, const std::vector<z3::expr>& items) {
+  z3::expr_vector v(ctx);
+  for (const auto& e : items) v.push_back(e);
+  return items.empty() ? ctx.bool_val(true) : z3::mk_and(v);
+}
+
+}  // namespace
+
+std::string_view toString(CheckResult::Verdict v) noexcept {
+  switch (v) {
+    case CheckResult::Verdict::Holds: return "holds";
+    case CheckResult::Verdict::Violated: return "VIOLATED";
+    case CheckResult::Verdict::NotChecked: return "not checked";
+  }
+  return "?";
+}
+
+VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptions& options) {
+  arb::validateStructure(structure);
+  VerifyReport report;
+  const auto t0 = Clock::now();
+  z3::context ctx;
+  Encoding enc(ctx, structure, options.mutation);
+  z3::solver solver(ctx);
+  addAll(solver, enc.step);
+  addAll(solver, enc.invariant);
+  if (options.assumeContracts) addAll(solver, enc.contracts);
+  report.encodeSeconds = since(t0);
+  report.variables = enc.variableCount();
+  report.assertions = enc.step.size() + enc.invariant.size() + enc.contracts.size();
+  Checker checker{ctx, enc, solver, options};
+
+  const auto row = [&](const char* id, const char* title) -> CheckResult& {
+    report.results.push_back(CheckResult{id, title, CheckResult::Verdict::NotChecked, "smt", 0.0, {}, {}});
+    return report.results.back();
+  };
+
+  {
+    auto& r = row("Inv", "structural invariant G1 is inductive");
+    checker.run(r, {{!conjunction(ctx, enc.invariantNext), "the state after the tick violates Inv (G1)"}});
+  }
+  { auto& r = row("I1", "never no decision");
+    checker.run(r, enc.violationsI1()); }
+  const auto fallback = fallbackOf(structure);
+  {
+    auto& r = row("I2", "fallback reachable and not shadowed");
+    if (fallback < 0) {
+      r.verdict = CheckResult::Verdict::Violated;
+      r.detail = "the root has no fallback: it has no options";
+    } else {
+      checker.run(r, enc.violationsI2Reach(fallback));
+      if (r.verdict == CheckResult::Verdict::Holds) {
+        // Not shadowed: from every state satisfying Inv, the inputs most favourable to the
+        // fallback select it.
+        const std::string name = structure[static_cast<std::size_t>(fallback)].name;
+        checker.run(r, {{enc.minimalInputs(fallback) && !*enc.node(fallback).onNew,
+                         "with every other behavior as inactive as its contracts allow, the fallback '" + name +
+                             "' is not selected: it is shadowed"}});
+      }
+    }
+  }
+  { auto& r = row("I3", "commitment respected");
+    checker.run(r, enc.violationsI3()); }
+  { auto& r = row("I4", "only applicable (and accepted) options are selected");
+    checker.run(r, enc.violationsI4()); }
+  { auto& r = row("I5", "scheme order (priority, sequence, cost; random candidates)");
+    checker.run(r, enc.violationsI5()); }
+  {
+    auto& r = row("I2-witness", "the fallback can be selected (satisfiable)");
+    if (fallback < 0) {
+      r.verdict = CheckResult::Verdict::Violated;
+      r.detail = "the root has no fallback";
+    } else {
+      checker.run(r, {{*enc.node(fallback).onNew, "fallback selected"}}, true);
+      if (r.verdict == CheckResult::Verdict::Violated) {
+        r.detail = "no state satisfying Inv and no inputs allowed by the contracts select '" +
+                   structure[static_cast<std::size_t>(fallback)].name + "'";
+      }
+    }
+  }
+  {
+    auto& r = row("I6", "lifecycle (runtime property)");
+    r.engine = "tests";
+    r.detail = "not an SMT property: backed by the kernel's unit tests and the RapidCheck lifecycle properties";
+  }
+  return report;
+}
+
+std::string exportSmtlib(const arb::GraphStructure& structure, const EncodingOptions& options) {
+  arb::validateStructure(structure);
+  z3::context ctx;
+  Encoding enc(ctx, structure, options.mutation);
+  std::ostringstream out;
+  out << "; arbiter: SMT encoding of one tick of the graph '" << structure[0].name << "' (" << structure.size()
+      << " nodes)\n"
+         "; docs/verification.md explains the encoding. Every (check-sat) below is announced by an\n"
+         "; (echo \"<id>\"): unsat means the invariant holds, except for I2-witness, where sat does.\n"
+         "(set-logic ALL)\n";
+  out << enc.declarations();
+  out << "; the tick (definitions) and the admissible random picks\n";
+  for (const auto& e : enc.step) out << "(assert " << e << ")\n";
+  out << "; Inv: the state before the tick satisfies the structural invariant (G1)\n";
+  for (const auto& e : enc.invariant) out << "(assert " << e << ")\n";
+  if (options.assumeContracts) {
+    out << "; declared contracts (C1, C2, C4)\n";
+    for (const auto& e : enc.contracts) out << "(assert " << e << ")\n";
+  }
+  const auto query = [&](const std::string& id, const z3::expr& e) {
+    out << "(echo \"" << id << "\")\n(push 1)\n(assert " << e << ")\n(check-sat)\n(pop 1)\n";
+  };
+  query("Inv", !conjunction(ctx, enc.invariantNext));
+  query("I1", disjunction(ctx, enc.violationsI1()));
+  const auto fallback = fallbackOf(structure);
+  if (fallback >= 0) {
+    query("I2", disjunction(ctx, enc.violationsI2Reach(fallback)));
+    query("I2-shadow", enc.minimalInputs(fallback) && !*enc.node(fallback).onNew);
+  }
+  // I3-I5 are split per arbitrator (sound: the disjunction is satisfiable iff one part is);
+  // the parts are named "<id>:<node index>" and the invariant holds iff every part is unsat.
+  const auto split = [&](const std::string& id, const std::vector<Named>& violations) {
+    std::map<std::int32_t, std::vector<Named>> parts;
+    for (const auto& v : violations) parts[v.node].push_back(v);
+    for (const auto& [node, part] : parts) {
+      query(node < 0 ? id : id + ":" + std::to_string(node), disjunction(ctx, part));
+    }
+  };
+  split("I3", enc.violationsI3());
+  split("I4", enc.violationsI4());
+  split("I5", enc.violationsI5());
+  if (fallback >= 0) query("I2-witness", *enc.node(fallback).onNew);
+  return out.str();
+}
+
+EncodedStep evaluateEncoding(const arb::GraphStructure& structure, const arb::GraphState& state,
+                             const arb::AbstractInputs& inputs, double time, const std::vector<std::int32_t>& randomPicks,
+                             Mutation mutation) {
+  z3::context ctx;
+  Encoding enc(ctx, structure, mutation);
+  z3::solver solver(ctx);
+  addAll(solver, enc.step);
+  Counterexample ce;
+  ce.state = state;
+  ce.inputs = inputs;
+  ce.inputs.nodes.resize(structure.size());
+  ce.time = time;
+  ce.randomPicks = randomPicks;
+  solver.add(enc.fix(ce));
+  EncodedStep out;
+  if (solver.check() != z3::sat) return out;
+  const z3::model m = solver.get_model();
+  out.satisfiable = true;
+  out.decided = m.eval(enc.decided(), true).is_true();
+  out.selected.assign(structure.size(), -1);
+  out.next.rootInControl = m.eval(enc.rootInControlNext, true).is_true();
+  out.next.activeOption.assign(structure.size(), -1);
+  out.next.activeSince = state.activeSince;
+  out.next.rng = state.rng;
+  out.next.tick = state.tick + 1;
+  for (std::size_t i = 0; i < structure.size(); ++i) {
+    const auto& n = enc.nodes_[i];
+    if (n.sel) {
+      out.selected[i] = m.eval(*n.sel, true).get_numeral_int();
+      out.next.activeOption[i] = m.eval(*n.activeNext, true).get_numeral_int();
+      out.next.activeSince[i] = doubleOf(m.eval(*n.sinceNext, true));
+    } else if (m.eval(*n.onNew, true).is_true()) {
+      out.leaf = static_cast<std::int32_t>(i);
+    }
+  }
+  return out;
+}
+
+ReplayFile replayOf(const arb::GraphStructure& structure, const CheckResult& result, const std::string& graphFile) {
+  if (!result.counterexample) throw std::invalid_argument("replayOf: the check has no counterexample");
+  const auto& ce = *result.counterexample;
+  ReplayFile r;
+  r.structure = structure;
+  r.graphFile = graphFile;
+  r.state = ce.state;
+  r.ticks.push_back({ce.time, ce.inputs});
+  r.invariant = result.id;
+  r.description = result.id + " (" + result.title + ") violated: " + ce.detail;
+  return r;
+}
+
+}  // namespace arbiter::verification

@@ -1,0 +1,129 @@
+// Running SPIN on generated models, and replaying what it found in the real kernel.
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+
+#include "arbiter/verification/promela.hpp"
+
+namespace arbiter::verification {
+
+namespace arb = arbiter::arbitration;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// Runs `command` in `dir` with a time limit; returns (exit code, combined output).
+std::pair<int, std::string> run(const std::string& dir, const std::string& command, int timeoutSeconds) {
+  const auto log = (fs::path(dir) / "command.log").string();
+  const std::string full = "cd " + quote(dir) + " && timeout " + std::to_string(timeoutSeconds) + " " + command + " > " +
+                           quote(log) + " 2>&1";
+  const int status = std::system(full.c_str());
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return {code, text.str()};
+}
+
+std::uint64_t number(const std::string& text, const std::regex& pattern) {
+  std::smatch m;
+  return std::regex_search(text, m, pattern) ? std::stoull(m[1]) : 0;
+}
+
+}  // namespace
+
+std::vector<SpinResult> runSpin(const PromelaModel& model, const SpinOptions& options) {
+  fs::create_directories(options.workDir);
+  {
+    std::ofstream out(fs::path(options.workDir) / "model.pml");
+    out << model.text;
+  }
+  auto [spinCode, spinOut] = run(options.workDir, "spin -a model.pml", 120);
+  if (spinCode != 0) throw std::runtime_error("spin -a failed (exit " + std::to_string(spinCode) + "):\n" + spinOut);
+  // -O0: pan.c of a big model takes minutes at -O2 (PITFALLS.md).
+  auto [ccCode, ccOut] = run(options.workDir, "cc -O0 -w -DVECTORSZ=4096 -o pan pan.c", 300);
+  if (ccCode != 0) throw std::runtime_error("compiling pan.c failed:\n" + ccOut);
+
+  std::vector<SpinResult> results;
+  static const std::regex errors(R"(errors: (\d+))");
+  static const std::regex stored(R"((\d+) states, stored)");
+  static const std::regex transitions(R"((\d+) transitions \(= stored\+matched\))");
+  static const std::regex memory(R"(([\d.]+)\s+total actual memory usage)");
+  for (const auto& p : model.properties) {
+    SpinResult r;
+    r.property = p.name;
+    r.invariant = p.invariant;
+    r.expectViolation = p.expectViolation;
+    fs::remove(fs::path(options.workDir) / "model.pml.trail");
+    const auto start = std::chrono::steady_clock::now();
+    auto [code, out] = run(options.workDir, "./pan -a -N " + p.name + " -m1000000 -w" + std::to_string(options.hashBits),
+                           options.timeoutSeconds);
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::smatch m;
+    if (code != 0 || !std::regex_search(out, m, errors)) {
+      r.error = code == 124 ? "pan timed out after " + std::to_string(options.timeoutSeconds) + " s"
+                            : "pan gave no verdict (exit " + std::to_string(code) + "):\n" + out;
+      results.push_back(std::move(r));
+      continue;
+    }
+    r.violated = std::stoull(m[1]) > 0;  // pan exits 0 even when it found errors: read the line
+    r.states = number(out, stored);
+    r.transitions = number(out, transitions);
+    std::smatch mm;
+    if (std::regex_search(out, mm, memory)) r.memoryMb = std::stod(mm[1]);
+    if (r.violated && fs::exists(fs::path(options.workDir) / "model.pml.trail")) {
+      // With ltl blocks, plain `spin -t` replays the trail (PITFALLS.md).
+      auto [tcode, trail] = run(options.workDir, "spin -t model.pml", 120);
+      if (tcode == 0) r.trail = parseModelOutput(trail, model.structure);
+      fs::rename(fs::path(options.workDir) / "model.pml.trail", fs::path(options.workDir) / (p.name + ".trail"));
+    }
+    r.passed = r.violated == r.expectViolation;
+    results.push_back(std::move(r));
+  }
+  return results;
+}
+
+std::vector<ModelTick> simulate(const PromelaModel& model, const std::string& workDir, int seed) {
+  fs::create_directories(workDir);
+  {
+    std::ofstream out(fs::path(workDir) / "model.pml");
+    out << model.text;
+  }
+  // -u: at most this many steps, for free models that would run forever.
+  auto [code, out] = run(workDir, "spin -n" + std::to_string(seed) + " -u100000 model.pml", 120);
+  if (code != 0) throw std::runtime_error("spin simulation failed (exit " + std::to_string(code) + "):\n" + out);
+  return parseModelOutput(out, model.structure);
+}
+
+std::vector<std::int32_t> replayInKernel(const arb::GraphStructure& structure, const std::vector<ModelTick>& ticks) {
+  arb::AbstractGraph graph(arb::buildAbstract(structure), arb::abstractVerifier());
+  const auto rows = kernelInputsFor(ticks, structure);
+  if (!rows) throw std::runtime_error("replay: no real costs realize the cost choices of this run");
+  std::vector<std::int32_t> winners;
+  const auto initial = graph.state();
+  for (std::size_t k = 0; k < ticks.size(); ++k) {
+    if (k == 0 || ticks[k - 1].contextDropped) {
+      auto state = ticks[k].before;
+      state.activeSince = initial.activeSince;
+      state.rng = initial.rng;
+      graph.restore(state);
+    }
+    const auto decision = graph.tick((*rows)[k], arb::Time{0.001 * static_cast<double>(k)});
+    winners.push_back(decision.leaf);
+  }
+  return winners;
+}
+
+}  // namespace arbiter::verification
