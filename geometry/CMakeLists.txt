@@ -20,7 +20,9 @@ arbiter_module(geometry SOURCES
   src/load.cpp
   src/routing.cpp
   src/corridor.cpp
-  src/collision.cpp)
+  src/collision.cpp
+  src/route_query.cpp
+  src/svg.cpp)
 
 # CGAL in one object library of its own: CGAL::CGAL adds -frounding-math and CGAL_USE_GMPXX to
 # whatever links it, so only this translation unit gets them. LGPL packages only (kernel,

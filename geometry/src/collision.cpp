@@ -148,6 +148,28 @@ CollisionReport CollisionChecker::check(const VehicleShape& ego,
   };
   std::vector<Pair> candidates;
   candidates.reserve(egoTrajectory.size() * relevant.size());
+  // Ego times increase, so each object's prediction is walked with a cursor instead of a
+  // binary search per sample.
+  std::vector<std::size_t> cursor(objects.size(), 0);
+  auto stateNow = [&](std::size_t j, double t) -> std::optional<TimedPose> {
+    const auto& p = objects[j].prediction;
+    if (p.size() < 2) return stateAt(objects[j], t);
+    constexpr double kEps = 1e-9;
+    if (t < p.front().t - kEps || t > p.back().t + kEps) return std::nullopt;
+    std::size_t& c = cursor[j];
+    while (c + 2 < p.size() && p[c + 1].t <= t) ++c;
+    const TimedPose& a = p[c];
+    const TimedPose& b = p[c + 1];
+    const double dt = b.t - a.t;
+    const double u = dt > 0.0 ? std::clamp((t - a.t) / dt, 0.0, 1.0) : 0.0;
+    return TimedPose{t,
+                     {lerp(a.pose.position, b.pose.position, u),
+                      a.pose.yaw + u * normalizeAngle(b.pose.yaw - a.pose.yaw)},
+                     a.speed + u * (b.speed - a.speed)};
+  };
+  // The distance between two boxes is at most the distance of their centres: pairs whose lower
+  // bound exceeds the smallest centre distance seen cannot be the closest.
+  double upperBound = options_.distanceLimit;
   const fcl::CollisionRequestd collisionRequest;
   // Broad phase 2, per sample: bounding circles at the same instant.
   for (std::size_t i = 0; i < egoTrajectory.size(); ++i) {
@@ -156,9 +178,10 @@ CollisionReport CollisionChecker::check(const VehicleShape& ego,
     bool egoTfReady = false;
     for (const std::size_t j : relevant) {
       const PredictedObject& o = objects[j];
-      const auto s = stateAt(o, e.t);
+      const auto s = stateNow(j, e.t);
       if (!s) continue;
       const double centres = distance(e.pose.position, s->pose.position);
+      upperBound = std::min(upperBound, centres);
       const double lowerBound = centres - egoRadius - 0.5 * std::hypot(o.length, o.width);
       if (lowerBound <= 0.0 && !report.collision) {
         if (!egoTfReady) {
@@ -177,7 +200,7 @@ CollisionReport CollisionChecker::check(const VehicleShape& ego,
                                {s->pose.position, s->pose.yaw, o.length, o.width});
         }
       }
-      if (options_.computeDistance && lowerBound < options_.distanceLimit) {
+      if (options_.computeDistance && lowerBound < upperBound) {
         candidates.push_back({std::max(0.0, lowerBound), i, j, s->pose});
       }
     }
@@ -191,6 +214,7 @@ CollisionReport CollisionChecker::check(const VehicleShape& ego,
     return report;
   }
   // Exact distances in order of their lower bounds, until no remaining pair can be closer.
+  std::erase_if(candidates, [&](const Pair& c) { return c.lowerBound > upperBound; });
   std::sort(candidates.begin(), candidates.end(),
             [](const Pair& a, const Pair& b) { return a.lowerBound < b.lowerBound; });
   const fcl::DistanceRequestd distanceRequest;

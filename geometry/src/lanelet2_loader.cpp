@@ -213,21 +213,27 @@ class Lanelet2Builder {
 
     l.leftBoundId = left->id;
     l.rightBoundId = right->id;
-    l.right = right->polyline;
-    // Re-orient the left bound when its ends match the right bound's ends crosswise, as
-    // Lanelet2 does: both bounds must run in the driving direction.
+    // Re-orient as Lanelet2 does: first make both bounds run the same way (the left one is
+    // reversed when its ends match the right bound's ends crosswise), then pick the direction in
+    // which the left bound is on the left. Maps store either bound reversed; in the example
+    // map about half the left bounds run against the right ones.
     const Polyline& lp = left->polyline;
-    const double straight = distance(lp.front(), l.right.front()) + distance(lp.back(), l.right.back());
-    const double crossed = distance(lp.front(), l.right.back()) + distance(lp.back(), l.right.front());
+    const Polyline& rp = right->polyline;
+    const double straight = distance(lp.front(), rp.front()) + distance(lp.back(), rp.back());
+    const double crossed = distance(lp.front(), rp.back()) + distance(lp.back(), rp.front());
     l.leftInverted = crossed < straight;
     l.left = l.leftInverted ? lp.reversed() : lp;
-    l.centre = centreline(l.left, l.right);
-
+    l.right = rp;
     std::vector<Point2> ring = l.left.points();
     ring.insert(ring.end(), l.right.points().rbegin(), l.right.points().rend());
+    // Left bound, then right bound backwards, is clockwise when the left bound is on the left.
     if (signedArea(ring) > 0.0) {
-      warning("lanelet", r.id, "left bound lies right of the right bound (bounds swapped?)");
+      l.left = l.left.reversed();
+      l.right = l.right.reversed();
+      l.leftInverted = !l.leftInverted;
+      l.rightInverted = true;
     }
+    l.centre = centreline(l.left, l.right);
     builder_.addLanelet(std::move(l));
   }
 

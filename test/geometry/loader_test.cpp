@@ -90,17 +90,20 @@ TEST(geometry_Lanelet2, ReorientsAboutHalfOfTheLeftBounds) {
   const auto path = sharedData("lanelet2/mapping_example.osm");
   ARBITER_REQUIRE_DATA(path);
   const LaneletMap map = loadLanelet2(path, UtmProjector()).map;
-  std::size_t inverted = 0;
+  std::size_t againstRight = 0;
   for (const Lanelet& l : map.lanelets()) {
-    inverted += l.leftInverted ? 1 : 0;
-    // After re-orientation the bounds' ends pair up straight, not crosswise.
+    againstRight += l.leftInverted != l.rightInverted ? 1 : 0;
+    // After re-orientation the bounds' ends pair up straight, not crosswise...
     const double straight = distance(l.left.front(), l.right.front()) + distance(l.left.back(), l.right.back());
     const double crossed = distance(l.left.front(), l.right.back()) + distance(l.left.back(), l.right.front());
     EXPECT_LE(straight, crossed) << "lanelet " << l.id;
+    // ...and the left bound lies left of the centre line.
+    EXPECT_GT(l.centre.project(l.left.pointAt(0.5 * l.left.length())).lateral, 0.0) << "lanelet " << l.id;
+    EXPECT_LT(l.centre.project(l.right.pointAt(0.5 * l.right.length())).lateral, 0.0) << "lanelet " << l.id;
     EXPECT_GE(l.speedLimit, 49.0 / 3.6) << "lanelet " << l.id;
   }
-  EXPECT_GT(inverted, 371u / 4);
-  EXPECT_LT(inverted, 371u * 3 / 4);
+  EXPECT_GT(againstRight, 371u / 4);
+  EXPECT_LT(againstRight, 371u * 3 / 4);
 }
 
 TEST(geometry_Lanelet2, KeepsSixtyFourBitIds) {

@@ -1,7 +1,8 @@
 #pragma once
 // Second loading stage for Lanelet2 maps: raw OSM model -> semantic LaneletMap. Lanelets need
-// a left and a right way of at least two nodes; the left bound is re-oriented when it runs
-// against the right one (about half the lanelets of Lanelet2's example map store it reversed).
+// a left and a right way of at least two nodes. Bounds are re-oriented as Lanelet2 does: the
+// left one when it runs against the right one (about half the lanelets of Lanelet2's example
+// map store it so), then both when the left bound would otherwise lie on the right.
 // Multipolygon relations become areas (their outer ways are joined into closed rings),
 // regulatory_element relations become regulatory elements. Speed limits and lane-change
 // permissions follow Lanelet2's German vehicle traffic rules unless the map says otherwise.

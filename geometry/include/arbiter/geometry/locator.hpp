@@ -54,3 +54,19 @@ class LaneletLocator {
 };
 
 }  // namespace arbiter::geometry
+
+namespace arbiter::geometry {
+
+/// Shortest route from a start position (with heading, if known) to a goal position: every
+/// drivable directed lanelet under the start (heading-aligned if yaw is given) is tried against
+/// every one under the goal. nullopt if either point is off the drivable lanelets or no route
+/// exists; startFound/goalFound tell which.
+struct RouteQuery {
+  std::optional<Route> route;
+  bool startFound = false;
+  bool goalFound = false;
+};
+RouteQuery planRoute(const RoutingGraph& graph, const LaneletLocator& locator, Point2 from,
+                     std::optional<double> yaw, Point2 to);
+
+}  // namespace arbiter::geometry

@@ -1,0 +1,30 @@
+#pragma once
+// SVG drawing of a lanelet map: areas, lanelets (filled by subtype), their bounds styled by line
+// type (curbs, solid, dashed, virtual), and optionally a route, corridors, boxes (obstacles,
+// ego) and markers. North is up; one SVG user unit is one metre scaled to the requested width.
+
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "arbiter/geometry/corridor.hpp"
+#include "arbiter/geometry/map.hpp"
+#include "arbiter/geometry/routing.hpp"
+
+namespace arbiter::geometry {
+
+struct SvgOptions {
+  double widthPixels = 2000.0;
+  double marginMetres = 10.0;
+  std::string title;
+  const Route* route = nullptr;
+  std::vector<const Corridor*> corridors;
+  std::vector<OrientedBox> boxes;    ///< e.g. obstacles at their initial state
+  std::vector<Point2> markers;       ///< e.g. route start and goal
+  std::optional<BoundingBox> viewport;  ///< part of the map to draw; all of it by default
+};
+
+void writeSvg(std::ostream& out, const LaneletMap& map, const SvgOptions& options = {});
+
+}  // namespace arbiter::geometry

@@ -1,0 +1,163 @@
+#include "arbiter/geometry/svg.hpp"
+
+#include <cstdio>
+#include <set>
+#include <string_view>
+
+namespace arbiter::geometry {
+
+namespace {
+
+std::string number(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.2f", v);
+  return buffer;
+}
+
+/// Points in SVG coordinates: y flipped so that north is up, origin at the viewport's corner.
+struct Frame {
+  BoundingBox box;
+  std::string points(const std::vector<Point2>& pts) const {
+    std::string out;
+    for (const Point2& p : pts) {
+      out += number(p.x - box.min.x) + "," + number(box.max.y - p.y) + " ";
+    }
+    return out;
+  }
+};
+
+const char* laneletFill(std::string_view subtype, bool vehicle) {
+  if (subtype == "crosswalk") return "#f4e9a6";
+  if (subtype == "bicycle_lane" || subtype == "bicycleLane") return "#e9b7a9";
+  if (subtype == "walkway" || subtype == "sidewalk") return "#e6e0d4";
+  if (subtype == "rail") return "#c9b79c";
+  return vehicle ? "#b9bcc0" : "#dcdcdc";
+}
+
+const char* areaFill(std::string_view subtype) {
+  if (subtype == "parking") return "#a9c4e8";
+  if (subtype == "vegetation") return "#a8d5a0";
+  if (subtype == "walkway") return "#e6e0d4";
+  if (subtype == "traffic_island") return "#d7e8c8";
+  if (subtype == "building") return "#c8a08c";
+  if (subtype == "keepout") return "#f0a0a0";
+  if (subtype == "exit") return "#f6d58e";
+  return "#e8e8e8";
+}
+
+/// Stroke attributes for a bound, by Lanelet2 line type (widths in metres).
+std::string lineStyle(const LineString& line) {
+  const std::string& t = line.type;
+  const std::string& s = line.subtype;
+  if (t == "curbstone" || t == "road_border" || t == "wall" || t == "fence" || t == "guard_rail") {
+    return "stroke='#303030' stroke-width='0.35'";
+  }
+  if (t == "virtual" || t == "unknown" || t.empty()) {
+    return "stroke='#7a7a7a' stroke-width='0.12' stroke-dasharray='0.6,0.9'";
+  }
+  if (t == "stop_line") return "stroke='#ffffff' stroke-width='0.5'";
+  const std::string width = t == "line_thick" ? "0.3" : "0.18";
+  if (s == "dashed") return "stroke='#ffffff' stroke-width='" + width + "' stroke-dasharray='3,6'";
+  if (s == "solid_dashed" || s == "dashed_solid") {
+    return "stroke='#ffffff' stroke-width='" + width + "' stroke-dasharray='6,2'";
+  }
+  return "stroke='#ffffff' stroke-width='" + width + "'";
+}
+
+std::vector<Point2> ring(const Polyline& left, const Polyline& right) {
+  std::vector<Point2> pts = left.points();
+  pts.insert(pts.end(), right.points().rbegin(), right.points().rend());
+  return pts;
+}
+
+}  // namespace
+
+void writeSvg(std::ostream& out, const LaneletMap& map, const SvgOptions& options) {
+  Frame frame{(options.viewport ? *options.viewport : map.bounds()).inflated(options.marginMetres)};
+  if (frame.box.empty()) frame.box = {{0, 0}, {1, 1}};
+  const double w = frame.box.max.x - frame.box.min.x;
+  const double h = frame.box.max.y - frame.box.min.y;
+  const double scale = options.widthPixels / w;
+  const bool titled = !options.title.empty();
+  const double titleHeight = titled ? 28.0 / scale : 0.0;
+  out << "<?xml version='1.0' encoding='UTF-8'?>\n"
+      << "<svg xmlns='http://www.w3.org/2000/svg' width='" << number(options.widthPixels)
+      << "' height='" << number((h + titleHeight) * scale) << "' viewBox='0 " << number(-titleHeight)
+      << " " << number(w) << " " << number(h + titleHeight) << "'>\n";
+  out << "<rect x='0' y='" << number(-titleHeight) << "' width='" << number(w) << "' height='"
+      << number(h + titleHeight) << "' fill='#f7f7f2'/>\n";
+  if (titled) {
+    out << "<text x='" << number(4.0 / scale) << "' y='" << number(-8.0 / scale)
+        << "' font-family='sans-serif' font-size='" << number(16.0 / scale) << "'>" << options.title
+        << "</text>\n";
+  }
+  auto visible = [&](const BoundingBox& b) { return b.intersects(frame.box); };
+
+  out << "<g id='areas' stroke='#909090' stroke-width='0.1'>\n";
+  for (const Area& a : map.areas()) {
+    for (const Polyline& r : a.outer) {
+      if (!visible(r.bounds())) continue;
+      out << "<polygon fill='" << areaFill(a.subtype) << "' points='" << frame.points(r.points())
+          << "'><title>area " << a.id << " " << a.subtype << "</title></polygon>\n";
+    }
+  }
+  out << "</g>\n<g id='lanelets'>\n";
+  std::set<Id> bounds;
+  for (const Lanelet& l : map.lanelets()) {
+    BoundingBox b = l.left.bounds();
+    b.extend(l.right.bounds());
+    if (!visible(b)) continue;
+    bounds.insert(l.leftBoundId);
+    bounds.insert(l.rightBoundId);
+    out << "<polygon fill='" << laneletFill(l.subtype, l.vehicleAccess) << "' points='"
+        << frame.points(ring(l.left, l.right)) << "'><title>lanelet " << l.id << " " << l.subtype
+        << "</title></polygon>\n";
+  }
+  out << "</g>\n";
+  if (options.route != nullptr) {
+    out << "<g id='route' stroke='none'>\n";
+    for (const RouteLanelet& r : options.route->lanelets()) {
+      const DirectedLanelet& d = map.directedAt(r.lanelet);
+      out << "<polygon fill='" << (r.onPath ? "#3f7fd9" : "#9cc0ee") << "' fill-opacity='0.75' points='"
+          << frame.points(ring(d.left, d.right)) << "'><title>route lanelet " << r.lanelet.id
+          << ", lane changes needed " << r.laneChangesNeeded << "</title></polygon>\n";
+    }
+    out << "</g>\n";
+  }
+  out << "<g id='bounds' fill='none' stroke-linecap='butt'>\n";
+  for (const LineString& line : map.lineStrings()) {
+    if (!bounds.count(line.id)) continue;
+    out << "<polyline " << lineStyle(line) << " points='" << frame.points(line.polyline.points())
+        << "'/>\n";
+  }
+  out << "</g>\n";
+  const char* corridorColours[] = {"#1b9e3e", "#d95f02", "#7570b3", "#e7298a"};
+  for (std::size_t i = 0; i < options.corridors.size(); ++i) {
+    const Corridor& c = *options.corridors[i];
+    const char* colour = corridorColours[i % 4];
+    out << "<g id='corridor" << i << "' fill='none' stroke='" << colour << "'>\n"
+        << "<polygon fill='" << colour << "' fill-opacity='0.18' stroke='none' points='"
+        << frame.points(ring(c.left, c.right)) << "'/>\n"
+        << "<polyline stroke-width='0.6' points='" << frame.points(c.left.points()) << "'/>\n"
+        << "<polyline stroke-width='0.6' points='" << frame.points(c.right.points()) << "'/>\n"
+        << "<polyline stroke-width='0.35' stroke-dasharray='2,1.5' points='"
+        << frame.points(c.reference.points()) << "'/>\n</g>\n";
+  }
+  if (!options.boxes.empty()) {
+    out << "<g id='boxes' fill='#e03030' fill-opacity='0.8' stroke='#700000' stroke-width='0.15'>\n";
+    for (const OrientedBox& b : options.boxes) {
+      const auto c = b.corners();
+      out << "<polygon points='" << frame.points({c.begin(), c.end()}) << "'/>\n";
+    }
+    out << "</g>\n";
+  }
+  for (std::size_t i = 0; i < options.markers.size(); ++i) {
+    const Point2& p = options.markers[i];
+    out << "<circle cx='" << number(p.x - frame.box.min.x) << "' cy='" << number(frame.box.max.y - p.y)
+        << "' r='" << number(6.0 / scale) << "' fill='" << (i == 0 ? "#20a020" : "#d02020")
+        << "' stroke='#000' stroke-width='" << number(1.0 / scale) << "'/>\n";
+  }
+  out << "</svg>\n";
+}
+
+}  // namespace arbiter::geometry
