@@ -26,20 +26,31 @@ struct Case {
   double time = 0.0;
 };
 
-rc::Gen<Case> genCase() {
-  return rc::gen::exec([] {
-    prop::ShapeConfig shape;
-    shape.maxNodes = 14;
-    shape.maxDepth = 4;
-    shape.maxWidth = 4;
+void showValue(const Case& c, std::ostream& os) {
+  os << "graph:\n" << prop::showStructure(c.structure) << "\nstate: " << prop::showState(c.state)
+     << "\ninputs: " << prop::showInputs(c.inputs) << "\ntime: " << c.time << "\n";
+}
+
+prop::ShapeConfig defaultShape() {
+  prop::ShapeConfig shape;
+  shape.maxNodes = 14;
+  shape.maxDepth = 4;
+  shape.maxWidth = 4;
+  return shape;
+}
+
+rc::Gen<Case> genCase(prop::ShapeConfig shape = defaultShape()) {
+  return rc::gen::exec([shape] {
     Case c;
     c.structure = *prop::genGraphStructure(shape);
     c.state = *prop::genInvState(c.structure);
     c.inputs = *prop::genInputs(c.structure, shape);
-    // Arbitrators' entries carry the cost of the arbitrator as an option of a cost parent.
+    // Arbitrators' entries carry the cost of the arbitrator as an option of a cost parent; give
+    // half of the rows spread-out costs, so that hysteresis margins and ties matter.
+    const bool spread = *rc::gen::arbitrary<bool>();
     for (std::size_t i = 0; i < c.structure.size(); ++i) {
-      if (c.structure[i].kind != arb::NodeKind::Behavior) {
-        c.inputs.nodes[i].cost = *rc::gen::element(0.0, 1.0, 2.0, -1.0, 0.5);
+      if (c.structure[i].kind != arb::NodeKind::Behavior || spread) {
+        c.inputs.nodes[i].cost = *rc::gen::element(0.0, 1.0, 2.0, 3.0, -1.0, 0.5);
       }
     }
     // Whole seconds, before and after the states' activeSince, so the dwell test (K4) is exact.
@@ -96,7 +107,31 @@ TEST_P(KillCheck, MutatedEncodingIsCaught) {
   const auto mutation = GetParam();
   bool caught = false;
   const auto result = rc::check("mutant agrees with the kernel", [&] {
-    const auto c = *genCase();
+    // Graphs made mostly of the scheme the mutant concerns, so a few hundred cases suffice.
+    auto shape = defaultShape();
+    shape.branchPerMille = 800;
+    shape.allowRandom = false;
+    shape.allowFaults = false;
+    if (mutation == ver::Mutation::IgnoreHysteresis) shape.allowSequence = false;
+    if (mutation == ver::Mutation::SequenceNoAdvance) shape.allowCost = false;
+    auto c = *genCase(shape);
+    // After every dwell time (activeSince <= 10, minDwell <= 3), so hysteresis decides.
+    if (mutation == ver::Mutation::IgnoreHysteresis) {
+      c.time = 13.0;
+      // Directed: an active cost arbitrator's option is displaceable (interruptable, invocable,
+      // cost 1), and its other options are invocable and cheaper by half the margin.
+      for (std::size_t a = 0; a < c.structure.size(); ++a) {
+        const auto& info = c.structure[a];
+        if (info.kind != arb::NodeKind::Cost || c.state.activeOption[a] < 0) continue;
+        for (std::size_t k = 0; k < info.children.size(); ++k) {
+          const auto o = static_cast<std::size_t>(info.children[k]);
+          const bool active = static_cast<std::int32_t>(k) == c.state.activeOption[a];
+          if (active) c.structure[o].flags = arb::OptionFlag::Interruptable;
+          if (c.structure[o].kind == arb::NodeKind::Behavior) c.inputs.nodes[o].invocation = true;
+          c.inputs.nodes[o].cost = active ? 1.0 : 1.0 - info.hysteresis / 2.0;
+        }
+      }
+    }
     const bool agrees = compare(c, mutation).empty();
     if (!agrees) caught = true;
     RC_ASSERT(agrees);

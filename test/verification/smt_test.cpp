@@ -170,3 +170,25 @@ TEST(SmtLib, Z3AndCvc5AgreeWithTheInProcessCheck) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Smt, HysteresisMutantDiffers) {
+  const auto s = arb::describe(*arbiter::examples::experimentGraph());
+  auto state = ver::initialState(s);
+  state.rootInControl = true;
+  state.activeOption[0] = 1;  // UrbanDriving
+  state.activeOption[2] = 0;  // FollowEgoLane (interruptable)
+  arb::AbstractInputs in;
+  in.nodes.resize(s.size());
+  in.nodes[3].invocation = true;
+  in.nodes[3].cost = 0.0;
+  in.nodes[4].invocation = true;
+  in.nodes[4].cost = -0.5;  // cheaper, but by less than the hysteresis of 1
+  const auto real = ver::evaluateEncoding(s, state, in, 1.0, {});
+  const auto mutant = ver::evaluateEncoding(s, state, in, 1.0, {}, ver::Mutation::IgnoreHysteresis);
+  EXPECT_EQ(real.leaf, 3);
+  EXPECT_EQ(mutant.leaf, 4);
+}
+
+}  // namespace

@@ -1,0 +1,179 @@
+// The Promela model and SPIN (docs/verification.md, "SPIN"): the paper's graphs pass, broken
+// graphs fail with the invariant they break and a trail that replays in the real kernel, and a
+// deliberately wrong model is caught by comparing it with the kernel.
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <regex>
+
+#include "arbiter/examples/paper_graphs.hpp"
+#include "arbiter/verification/promela.hpp"
+
+namespace arbiter::verification {
+namespace {
+
+namespace arb = arbiter::arbitration;
+namespace fs = std::filesystem;
+
+bool haveSpin() { return std::system("command -v spin > /dev/null 2>&1 && command -v cc > /dev/null 2>&1") == 0; }
+
+std::string workDir(const std::string& name) {
+  const auto dir = fs::temp_directory_path() / ("arbiter-spin-test-" + std::to_string(::getpid())) / name;
+  fs::create_directories(dir);
+  return dir.string();
+}
+
+arb::GraphStructure experiment() { return arb::describe(*examples::experimentGraph()); }
+
+const SpinResult& result(const SpinVerification& v, const std::string& property, std::int32_t node = 0) {
+  for (const auto& m : v.models) {
+    if (m.node != node) continue;
+    for (const auto& r : m.results) {
+      if (r.property == property) return r;
+    }
+  }
+  throw std::runtime_error("no result for " + property);
+}
+
+// Removes the root's last option (SafeStop) from a structure.
+arb::GraphStructure withoutFallback(arb::GraphStructure s) {
+  s[0].children.pop_back();
+  s.pop_back();
+  return s;
+}
+
+void expectTrailReplays(const arb::GraphStructure& s, const SpinResult& r) {
+  ASSERT_FALSE(r.trail.empty()) << r.property << ": no trail";
+  const auto kernel = replayInKernel(s, r.trail);
+  ASSERT_EQ(kernel.size(), r.trail.size());
+  for (std::size_t k = 0; k < kernel.size(); ++k) EXPECT_EQ(kernel[k], r.trail[k].winner) << r.property << " tick " << k;
+}
+
+class Spin : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!haveSpin()) GTEST_SKIP() << "spin or a C compiler is not installed (Debian packages spin, gcc)";
+  }
+};
+
+TEST_F(Spin, ExperimentGraphPassesEveryPropertyAsOneModel) {
+  const auto v = verifyWithSpin(experiment(), false, {workDir("experiment"), 120, 18});
+  ASSERT_EQ(v.models.size(), 1u);
+  for (const auto& r : v.models[0].results) {
+    EXPECT_TRUE(r.error.empty()) << r.error;
+    EXPECT_TRUE(r.passed) << r.property;
+    EXPECT_GT(r.states, 0u) << r.property;
+  }
+  // The fallback witness is a run that ends in SafeStop, and the kernel makes the same choices.
+  expectTrailReplays(experiment(), result(v, "I2_fallback_reachable"));
+}
+
+TEST_F(Spin, AutomatedDrivingGraphPassesCompositionally) {
+  const auto s = arb::describe(*examples::automatedDrivingGraph());
+  const auto v = verifyWithSpin(s, true, {workDir("automated-driving"), 120, 18});
+  EXPECT_EQ(v.models.size(), 7u);  // one per arbitrator
+  EXPECT_TRUE(v.allPassed());
+  for (const auto& m : v.models) {
+    for (const auto& r : m.results) EXPECT_TRUE(r.passed) << m.name << ": " << r.property << " " << r.error;
+  }
+}
+
+TEST_F(Spin, NoFallbackFailsI1WithAReplayableTrail) {
+  const auto s = withoutFallback(experiment());
+  const auto v = verifyWithSpin(s, false, {workDir("no-fallback"), 120, 18});
+  const auto& r = result(v, "I1_never_no_decision");
+  EXPECT_TRUE(r.violated);
+  EXPECT_FALSE(r.passed);
+  expectTrailReplays(s, r);
+  EXPECT_EQ(r.trail.back().winner, -1);  // the run ends in a tick without a decision
+}
+
+TEST_F(Spin, UntrustedFallbackFailsI1) {
+  auto s = experiment();
+  s.back().contracts.trusted = false;  // SafeStop's command now needs the verifier's approval
+  const auto v = verifyWithSpin(s, false, {workDir("untrusted"), 120, 18});
+  const auto& r = result(v, "I1_never_no_decision");
+  EXPECT_TRUE(r.violated);
+  expectTrailReplays(s, r);
+}
+
+TEST_F(Spin, ShadowedFallbackHasNoWitness) {
+  auto s = experiment();
+  s[1].contracts = arb::Contracts::lastResort();  // ParkNearGoal: always invocable, never fails
+  const auto v = verifyWithSpin(s, false, {workDir("shadowed"), 120, 18});
+  const auto& r = result(v, "I2_fallback_reachable");
+  EXPECT_FALSE(r.violated);  // no run reaches SafeStop
+  EXPECT_FALSE(r.passed);
+  EXPECT_TRUE(result(v, "I1_never_no_decision").passed);
+}
+
+TEST_F(Spin, CostChoicesOfATrailAreRealizedByRealCosts) {
+  // Nested cost arbitrators share behaviors' costs; the replay solves for costs that make each
+  // arbitrator choose as the model did (K3 with hysteresis).
+  const auto s = arb::describe(*examples::automatedDrivingGraph());
+  PromelaOptions o;
+  const auto model = toPromela(s, o);
+  EXPECT_NE(model.text.find("K3: with free costs every costed candidate can be the cheapest"), std::string::npos);
+  const auto ticks = simulate(model, workDir("simulate-ad"), 7);
+  ASSERT_GT(ticks.size(), 50u);
+  std::vector<ModelTick> first(ticks.begin(), ticks.begin() + 50);
+  const auto kernel = replayInKernel(s, first);
+  for (std::size_t k = 0; k < first.size(); ++k) EXPECT_EQ(kernel[k], first[k].winner) << "tick " << k;
+}
+
+TEST_F(Spin, AWrongModelIsCaughtByTheKernel) {
+  // Kill check: a model that ignores commitment (it reads the invocation table for it) is
+  // refuted by the kernel on a table where commitment matters.
+  const auto s = experiment();
+  std::vector<arb::AbstractInputs> rows(3);
+  for (auto& row : rows) row.nodes.resize(s.size());
+  rows[0].nodes[1].invocation = true;   // ParkNearGoal starts
+  rows[1].nodes[1].commitment = true;   // and goes on, although no longer invocable
+  rows[2].nodes[1].commitment = true;
+  PromelaOptions o;
+  o.table = rows;
+  auto model = toPromela(s, o);
+  const auto right = simulate(model, workDir("right-model"));
+  model.text = std::regex_replace(model.text, std::regex(R"(com\[1\] = \(tCom)"), "com[1] = (tInv");
+  const auto wrong = simulate(model, workDir("wrong-model"));
+  std::vector<std::int32_t> kernel;
+  arb::AbstractGraph g(arb::buildAbstract(s), arb::abstractVerifier());
+  for (std::size_t k = 0; k < rows.size(); ++k) kernel.push_back(g.tick(rows[k], arb::Time{static_cast<double>(k)}).leaf);
+  ASSERT_EQ(right.size(), 3u);
+  ASSERT_EQ(wrong.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(right[k].winner, kernel[k]) << "tick " << k;
+  EXPECT_NE(wrong[1].winner, kernel[1]);
+}
+
+TEST(SpinOutput, MalformedLinesAreNamed) {
+  const auto s = experiment();
+  EXPECT_THROW(parseModelOutput("ARBITER tick=0;root=0;winner=x", s), std::invalid_argument);
+  EXPECT_THROW(parseModelOutput("ARBITER tick=0;root=0;winner=1;pre=1,2", s), std::invalid_argument);
+  EXPECT_THROW(parseModelOutput("ARBITER drop", s), std::invalid_argument);
+  EXPECT_TRUE(parseModelOutput("spin: trail ends after 3 steps\n", s).empty());
+}
+
+TEST(SpinModelText, IsReadableAndNamesTheRules) {
+  const auto model = toPromela(experiment());
+  EXPECT_NE(model.text.find("0  AutomatedDriving [priority]"), std::string::npos);
+  EXPECT_NE(model.text.find("/* A4: held option */"), std::string::npos);
+  EXPECT_NE(model.text.find("ltl I3_commitment_respected"), std::string::npos);
+  EXPECT_EQ(model.text.find("d_step"), std::string::npos);  // never for nondeterministic choices
+  ASSERT_EQ(model.properties.size(), 6u);
+}
+
+TEST(SpinCompositional, IsolatedOptionsKeepFlagsAndGuaranteedContracts) {
+  const auto s = arb::describe(*examples::automatedDrivingGraph());
+  const auto root = isolateArbitrator(s, 0);
+  ASSERT_EQ(root.size(), 7u);
+  EXPECT_EQ(root.back().name, "SafeStop");
+  EXPECT_EQ(root.back().contracts, arb::Contracts::lastResort());
+  EXPECT_TRUE(root[1].flags.interruptable());
+  EXPECT_FALSE(root[1].contracts.alwaysInvocable);  // AvoidCollisionInLastResort guarantees nothing
+  EXPECT_THROW(isolateArbitrator(s, static_cast<std::int32_t>(s.size() - 1)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace arbiter::verification
