@@ -5,3 +5,12 @@ arbiter_test(geometry_tests
 # Licence guard for CGAL (issue 6): run by scripts/test through ctest.
 add_test(NAME geometry_cgal_licences
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_cgal_licences.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER})
+
+# The CLI: a broken file exits 2 with the loader's message naming file, element and problem;
+# the handmade map routes with one lane change.
+add_test(NAME geometry_cli_map_bad_input
+  COMMAND sh -c "out=$($<TARGET_FILE:arbiter> map info ${CMAKE_CURRENT_SOURCE_DIR}/data/broken/missing_node.osm 2>&1); code=$?; echo \"$out\"; [ $code -eq 2 ] && echo \"$out\" | grep -q 'way 10: refers to missing node 99'")
+add_test(NAME geometry_cli_map_route
+  COMMAND sh -c "$<TARGET_FILE:arbiter> map route ${CMAKE_CURRENT_SOURCE_DIR}/data/two_lanes.osm --origin 49.0005,8.4005 --from 25,5,0 --to 175,1.5 | tee /dev/stderr | grep -q '\"lane_changes\": 1'")
+add_test(NAME geometry_cli_map_svg
+  COMMAND sh -c "$<TARGET_FILE:arbiter> map svg ${CMAKE_CURRENT_SOURCE_DIR}/data/two_lanes.osm --origin 49.0005,8.4005 --from 25,5,0 --to 175,1.5 --corridors -o ${CMAKE_CURRENT_BINARY_DIR}/two_lanes.svg && grep -q \"id='corridor1'\" ${CMAKE_CURRENT_BINARY_DIR}/two_lanes.svg")

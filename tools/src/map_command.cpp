@@ -34,12 +34,13 @@ constexpr const char* kUsage =
     "usage: arbiter map info FILE [--origin LAT,LON]\n"
     "       arbiter map route FILE --from X,Y[,YAW] --to X,Y [--origin LAT,LON]\n"
     "       arbiter map svg FILE -o OUT.svg [--from X,Y[,YAW] --to X,Y] [--corridors]\n"
-    "                       [--width PIXELS] [--origin LAT,LON]\n\n"
+    "                       [--whole-map] [--width PIXELS] [--origin LAT,LON]\n\n"
     "FILE is a Lanelet2 OSM map or a CommonRoad 2018b/2020a scenario. Coordinates are metres in\n"
     "the map frame (Lanelet2: UTM around --origin, default 49,8.4); YAW in radians.\n"
     "info prints counts as JSON; route prints the shortest route (lanelet ids, length, lane\n"
     "changes) as JSON; svg draws lanelets, areas, and the route with its corridors (follow-lane,\n"
-    "and lane-change ones where allowed) when --from/--to are given.\n";
+    "and lane-change ones where allowed) when --from/--to are given; the drawing then shows the\n"
+    "route's surroundings unless --whole-map.\n";
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -71,6 +72,7 @@ struct Options {
   std::optional<double> yaw;
   std::optional<geo::Point2> to;
   bool corridors = false;
+  bool wholeMap = false;
   double width = 2000.0;
 };
 
@@ -104,6 +106,8 @@ Options parse(arbiter::tools::Args args) {
       o.width = v[0];
     } else if (a == "--corridors") {
       o.corridors = true;
+    } else if (a == "--whole-map") {
+      o.wholeMap = true;
     } else if (!a.empty() && a.front() == '-') {
       throw UsageError("unknown option '" + std::string(a) + "'");
     } else {
@@ -250,6 +254,14 @@ int runMap(arbiter::tools::Args args) {
   if (route) {
     svg.route = &*route;
     svg.markers = {*o.from, *o.to};
+    if (!o.wholeMap) {
+      geo::BoundingBox view;
+      for (const auto& r : route->lanelets()) {
+        view.extend(map.directedAt(r.lanelet).left.bounds());
+        view.extend(map.directedAt(r.lanelet).right.bounds());
+      }
+      svg.viewport = view.inflated(40.0);
+    }
     svg.title += ": route of " + std::to_string(route->path().size()) + " lanelets, " +
                  std::to_string(static_cast<int>(route->length())) + " m, " +
                  std::to_string(route->laneChanges()) + " lane change(s)";
