@@ -336,6 +336,17 @@ void CorridorNlp::cost(const double* x, Sink& out) const {
     out.hess(ij, ij, 2.0 * dt * o.weight_jerk);
     out.hess(ijd, ijd, 2.0 * dt * o.weight_lateral_jerk);
   }
+  // Terminal lateral rest: without it the plan "straightens" its end in curves (the return
+  // lies beyond the horizon), drifting outwards against the bound in every replan.
+  {
+    const int idd = stateIndex(N_, kDD), iddd = stateIndex(N_, kDDD);
+    const double w = o.weight_terminal_lateral;
+    out.add(w * (x[idd] * x[idd] + x[iddd] * x[iddd]));
+    out.grad(idd, 2.0 * w * x[idd]);
+    out.grad(iddd, 2.0 * w * x[iddd]);
+    out.hess(idd, idd, 2.0 * w);
+    out.hess(iddd, iddd, 2.0 * w);
+  }
   const auto& grid = *setup_.grid;
   for (int k = 1; k <= N_; ++k) {
     const int is = stateIndex(k, kS), iv = stateIndex(k, kV), ia = stateIndex(k, kA);
@@ -475,6 +486,46 @@ std::vector<double> CorridorNlp::heuristicGuess() const {
   return x;
 }
 
+void CorridorNlp::rollout(std::vector<double>& x, int tailFrom) const {
+  const double dt = setup_.options.step_time;
+  const auto& st = setup_.start;
+  const auto& veh = setup_.vehicle;
+  double s = st.s, v = st.v, a = st.a, d = st.d, dd = st.dd, ddd = st.ddd;
+  const auto at = [&](int i) -> double& { return x[static_cast<std::size_t>(i)]; };
+  for (int k = 0; k <= N_; ++k) {
+    at(stateIndex(k, kS)) = s;
+    at(stateIndex(k, kV)) = v;
+    at(stateIndex(k, kA)) = a;
+    at(stateIndex(k, kD)) = d;
+    at(stateIndex(k, kDD)) = dd;
+    at(stateIndex(k, kDDD)) = ddd;
+    if (v > 0.3) {
+      at(stateIndex(k, kTheta)) = std::clamp(dd / v, -veh.max_relative_heading, veh.max_relative_heading);
+    }
+    if (k == N_) {
+      break;
+    }
+    if (k >= tailFrom) {
+      // Hold the speed and damp the lateral motion (critically damped, 0.8 rad/s).
+      at(controlIndex(k, 0)) = -a / (3.0 * dt);
+      at(controlIndex(k, 1)) = (-0.64 * d - 1.6 * dd - ddd) / (3.0 * dt);
+    }
+    double& js = at(controlIndex(k, 0));
+    js = std::clamp(js, -veh.max_jerk, veh.max_jerk);
+    if (v + a * dt + js * dt * dt / 2.0 < 0.0) {
+      js = std::clamp(-2.0 * (v + a * dt) / (dt * dt), -veh.max_jerk, veh.max_jerk);
+    }
+    const double jd = std::clamp(at(controlIndex(k, 1)), -veh.max_lateral_jerk, veh.max_lateral_jerk);
+    at(controlIndex(k, 1)) = jd;
+    s += v * dt + a * dt * dt / 2.0 + js * dt * dt * dt / 6.0;
+    v += a * dt + js * dt * dt / 2.0;
+    a += js * dt;
+    d += dd * dt + ddd * dt * dt / 2.0 + jd * dt * dt * dt / 6.0;
+    dd += ddd * dt + jd * dt * dt / 2.0;
+    ddd += jd * dt;
+  }
+}
+
 void CorridorNlp::setInitialPoint(std::vector<double> x, std::optional<NlpPoint> duals) {
   x0_ = std::move(x);
   duals_ = std::move(duals);
@@ -488,6 +539,39 @@ double CorridorNlp::maxViolation(const std::vector<double>& x) const {
     worst = std::max({worst, xLower_[i] - x[i], x[i] - xUpper_[i]});
   }
   return worst;
+}
+
+std::string CorridorNlp::rowName(int rowTag) {
+  const int type = rowTag / 1000;
+  const std::string step = ", step " + std::to_string(rowTag % 1000);
+  static const char* const kDynamics[] = {"s", "v", "a", "d", "dd", "ddd"};
+  if (type < 6) return std::string("dynamics of ") + kDynamics[type] + step;
+  if (type == kRowTheta) return "heading slope" + step;
+  if (type == kRowAlat) return "lateral acceleration" + step;
+  if (type == kRowCurvaturePlus || type == kRowCurvatureMinus) return "curvature" + step;
+  if (type == kRowTerminalStop) return "stopping distance at the horizon's end";
+  if (type >= kRowLeft && type < kRowRight) return "left bound, circle " + std::to_string(type - kRowLeft) + step;
+  if (type >= kRowRight && type < kRowGap) return "right bound, circle " + std::to_string(type - kRowRight) + step;
+  const int lead = (type - kRowGap) / 2;
+  return ((type - kRowGap) % 2 == 0 ? "distance to leader " : "time gap slack of leader ") +
+         std::to_string(lead) + step;
+}
+
+std::vector<std::pair<int, double>> CorridorNlp::worstRows(const std::vector<double>& x,
+                                                          std::size_t count) const {
+  std::vector<double> g(gLower_.size());
+  ValueSink sink{g.data()};
+  constraints(x.data(), sink);
+  std::vector<std::pair<int, double>> rows;
+  for (std::size_t r = 0; r < g.size(); ++r) {
+    const double violation = std::max(gLower_[r] - g[r], g[r] - gUpper_[r]);
+    if (violation > 0.0) {
+      rows.emplace_back(rowTag_[r], violation);
+    }
+  }
+  std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+  rows.resize(std::min(rows.size(), count));
+  return rows;
 }
 
 double CorridorNlp::objective(const std::vector<double>& x) const {

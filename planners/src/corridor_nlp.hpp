@@ -3,6 +3,7 @@
 // besides corridor_planner.cpp). See docs/planners.md for the formulation.
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <IpTNLP.hpp>
@@ -48,11 +49,20 @@ class CorridorNlp : public Ipopt::TNLP {
   /// Heuristic, dynamically consistent initial guess (jerk-limited speed and offset
   /// controllers simulated on the model).
   std::vector<double> heuristicGuess() const;
+  /// Recomputes the states of x from the start state and x's jerks (clamped so the speed
+  /// stays >= 0), so a shifted previous solution satisfies the dynamics rows exactly.
+  /// From step tailFrom on, the jerks are replaced by a damping controller (for the steps a
+  /// shifted solution has no values for).
+  void rollout(std::vector<double>& x, int tailFrom) const;
   void setInitialPoint(std::vector<double> x, std::optional<NlpPoint> duals);
 
   /// Largest violation of rows and variable bounds at x (in the rows' own units).
   double maxViolation(const std::vector<double>& x) const;
   double objective(const std::vector<double>& x) const;
+  /// "left bound, circle 1, step 7" for a row tag.
+  static std::string rowName(int tag);
+  /// Row tag and violation of the worst rows at x (diagnostics).
+  std::vector<std::pair<int, double>> worstRows(const std::vector<double>& x, std::size_t count) const;
 
   const std::vector<int>& variableTags() const { return varTag_; }
   const std::vector<int>& rowTags() const { return rowTag_; }

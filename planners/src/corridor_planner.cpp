@@ -104,10 +104,12 @@ struct CorridorPlanner::Impl {
     }
     auto opts = app->Options();
     opts->SetStringValue("linear_solver", "mumps");  // the only one in Debian's build
+    opts->SetIntegerValue("mumps_pivot_order", 6);   // QAMD: ~12 % faster here than auto
     opts->SetStringValue("hessian_approximation", "exact");
     opts->SetStringValue("sb", "yes");
     opts->SetIntegerValue("print_level", options.print_level);
     opts->SetNumericValue("tol", options.tolerance);
+    opts->SetNumericValue("constr_viol_tol", options.tolerance);
     opts->SetNumericValue("acceptable_tol", 1e-3);
     opts->SetIntegerValue("max_iter", options.max_iterations);
     opts->SetNumericValue("max_cpu_time", options.max_cpu_time);
@@ -186,11 +188,11 @@ struct CorridorPlanner::Impl {
         duals.lambda[r] = prev.lambda[it->second];
       }
     }
-    // The start state is fixed by the bounds; keep the guess consistent with it.
-    const double startValues[] = {start.s, start.v, start.a, start.d, start.dd, start.ddd};
-    for (int j = 0; j < detail::kTheta; ++j) {
-      x[static_cast<std::size_t>(CorridorNlp::stateIndex(0, j))] = startValues[j];
-    }
+    // The start differs a little from the previous plan's state at the shift; re-integrating
+    // the shifted jerks from it keeps the dynamics rows satisfied (otherwise the first
+    // iterations only repair primal infeasibility).
+    (void)start;
+    nlp.rollout(x, N - shift);
     return std::make_pair(std::move(x), std::move(duals));
   }
 
@@ -290,9 +292,12 @@ struct CorridorPlanner::Impl {
       if (useWarm) {
         nlp->setInitialPoint(warm->first, warm->second);
         opts->SetStringValue("warm_start_init_point", "yes");
-        opts->SetNumericValue("warm_start_bound_push", 1e-6);
-        opts->SetNumericValue("warm_start_mult_bound_push", 1e-6);
-        opts->SetNumericValue("mu_init", 1e-4);
+        // Keep the previous point and multipliers close to where they were (the defaults push
+        // them 1e-2 inside), start at a small barrier parameter: on the benchmark problem this
+        // needs 3-6 iterations against 11 cold.
+        opts->SetNumericValue("warm_start_bound_push", options.warm_start_push);
+        opts->SetNumericValue("warm_start_mult_bound_push", options.warm_start_push);
+        opts->SetNumericValue("mu_init", options.warm_start_mu);
       } else {
         nlp->setInitialPoint({}, std::nullopt);
         opts->SetStringValue("warm_start_init_point", "no");
@@ -322,6 +327,11 @@ struct CorridorPlanner::Impl {
       result.message = "Ipopt: " + result.ipopt_status_name;
       if (nlp->finalized) {
         result.max_constraint_violation = nlp->maxViolation(nlp->solution.x);
+        const auto worst = nlp->worstRows(nlp->solution.x, 1);
+        if (!worst.empty()) {
+          result.message += "; most violated: " + CorridorNlp::rowName(worst.front().first) +
+                            " by " + std::to_string(worst.front().second);
+        }
       }
       previous.reset();  // never warm-start from a failed solve
       return result;

@@ -33,12 +33,15 @@ struct PlannerOptions {
   double weight_lateral_acceleration = 0.5;
   double weight_speed = 1.0;
   double weight_offset = 1.0;   ///< deviation from the reference line
+  double weight_terminal_lateral = 2.0;  ///< lateral speed and acceleration at the end
   double weight_gap_slack = 20.0;  ///< time gap shortfall (soft part of the leader distance)
 
-  double tolerance = 1e-5;      ///< Ipopt `tol`
+  double tolerance = 1e-4;      ///< Ipopt `tol` and `constr_viol_tol`
   int max_iterations = 300;
   double max_cpu_time = 1.0;    ///< s
   bool warm_start = true;       ///< reuse the previous solution (and multipliers)
+  double warm_start_mu = 1e-3;  ///< Ipopt `mu_init` of warm-started solves
+  double warm_start_push = 1e-3;  ///< `warm_start_bound_push` and `..._mult_bound_push`
   int print_level = 0;          ///< Ipopt console output
   std::string ipopt_output_file;    ///< Ipopt's journal to this file, if set
   int ipopt_output_file_level = 5;
