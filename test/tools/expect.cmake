@@ -1,3 +1,4 @@
+cmake_minimum_required(VERSION 3.25)
 # Script mode: runs COMMAND (a ;-list), checks its exit code and output.
 #   -DCOMMAND="exe|arg|..." -DEXPECT_EXIT=N [-DEXPECT_OUTPUT=regex] [-DEXPECT_ERROR=regex]
 string(REPLACE "|" ";" COMMAND "${COMMAND}")
