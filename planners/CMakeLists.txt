@@ -11,6 +11,7 @@ arbiter_module(planners SOURCES
   src/corridor_nlp.cpp
   src/corridor_planner.cpp
   src/trajectory_check.cpp
+  src/stop_profiles.cpp
   src/scenarios.cpp)
 # Include directories of an imported target are SYSTEM, so Ipopt's warnings do not trip -Werror.
 target_link_libraries(arbiter_planners PUBLIC Eigen3::Eigen PRIVATE PkgConfig::IPOPT)
