@@ -26,7 +26,8 @@ std::string summarize(const std::vector<LoadIssue>& issues) {
   });
   if (first == issues.end()) return "map load failed";
   std::string out = first->describe();
-  if (errors > 1) out += " (and " + std::to_string(errors - 1) + " more errors)";
+  if (errors == 2) out += " (and 1 more error)";
+  if (errors > 2) out += " (and " + std::to_string(errors - 1) + " more errors)";
   return out;
 }
 }  // namespace

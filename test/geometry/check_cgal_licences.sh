@@ -24,21 +24,30 @@ for file in "${users[@]}"; do
   deps=$("$cxx" -std=c++20 -M -DCGAL_USE_GMPXX=1 "${includes[@]}" "$file" | tr ' \\' '\n\n' \
     | grep -E '/CGAL/' | sort -u)
   count=0
+  fresh=()
   for header in $deps; do
     [[ -n ${seen[$header]:-} ]] && continue
     seen[$header]=1
+    fresh+=("$header")
     count=$((count + 1))
-    licence=$(grep -m1 -o 'SPDX-License-Identifier:.*' "$header" || true)
-    if [[ -z $licence ]]; then
+  done
+  [[ $count -eq 0 ]] && continue
+  # One grep for all headers: "path:SPDX-License-Identifier: ..." for those that have one.
+  declare -A licence=()
+  while IFS= read -r line; do
+    licence[${line%%:SPDX-License-Identifier:*}]=${line#*SPDX-License-Identifier: }
+  done < <(grep -m1 -H -o 'SPDX-License-Identifier:.*' "${fresh[@]}" || true)
+  for header in "${fresh[@]}"; do
+    id=${licence[$header]:-}
+    if [[ -z $id ]]; then
       echo "FAIL $file: $header has no SPDX-License-Identifier"
       status=1
-    elif [[ $licence =~ LGPL-3\.0 || $licence =~ BSL-1\.0 ]]; then
-      :
-    else
-      echo "FAIL $file: $header is not LGPL (${licence#SPDX-License-Identifier: })"
+    elif [[ ! $id =~ LGPL-3\.0 && ! $id =~ BSL-1\.0 ]]; then
+      echo "FAIL $file: $header is not LGPL ($id)"
       status=1
     fi
   done
+  unset licence
   echo "$file: $count new CGAL headers checked"
 done
 [[ $status -eq 0 ]] && echo "all ${#seen[@]} CGAL headers are LGPL-3.0-or-later (or BSL-1.0)"

@@ -314,7 +314,7 @@ TEST(geometry_BrokenFileDetails, AllErrorsAreCollected) {
     ASSERT_EQ(e.issues().size(), 2u);
     EXPECT_EQ(e.issues()[1].id, 101);
     EXPECT_NE(e.issues()[1].message.find("missing way 77"), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("and 1 more"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("and 1 more error)"), std::string::npos);
   }
   try {
     (void)loadCommonRoad(corpus("broken/cr_obstacle_and_goal.xml"));

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -222,7 +223,11 @@ int runMap(arbiter::tools::Args args) {
   std::optional<geo::Route> route;
   if (o.from) {
     const geo::RouteQuery q = geo::planRoute(graph, locator, *o.from, o.yaw, *o.to);
-    auto where = [](geo::Point2 p) { return std::to_string(p.x) + "," + std::to_string(p.y); };
+    auto where = [](geo::Point2 p) {
+      std::ostringstream text;
+      text << p.x << ',' << p.y;
+      return text.str();
+    };
     if (!q.startFound) {
       std::cerr << "arbiter map: " << o.file << ": start " << where(*o.from)
                 << (o.yaw ? " (with that heading)" : "") << " is not on a lanelet cars may drive\n";
