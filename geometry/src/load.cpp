@@ -2,6 +2,11 @@
 
 #include <pugixml.hpp>
 
+#include <fstream>
+#include <iterator>
+
+#include "xml_util.hpp"
+
 namespace arbiter::geometry {
 
 MapFormat detectFormat(const std::filesystem::path& path) {
@@ -9,12 +14,15 @@ MapFormat detectFormat(const std::filesystem::path& path) {
   // Only the root element matters; parse_minimal keeps this cheap.
   const pugi::xml_parse_result parsed = doc.load_file(path.c_str(), pugi::parse_minimal);
   std::string problem;
+  std::optional<long> line;
   if (!parsed) {
     if (parsed.status == pugi::status_file_not_found || parsed.status == pugi::status_io_error) {
       problem = "cannot open the file";
     } else {
-      problem = std::string("not well-formed XML: ") + parsed.description() + " at byte " +
-                std::to_string(parsed.offset);
+      problem = std::string("not well-formed XML: ") + parsed.description();
+      std::ifstream in(path, std::ios::binary);
+      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      line = detail::lineOfOffset(text.data(), text.size(), parsed.offset);
     }
   } else {
     const std::string root = doc.document_element().name();
@@ -22,7 +30,7 @@ MapFormat detectFormat(const std::filesystem::path& path) {
     if (root == "commonRoad") return MapFormat::CommonRoad;
     problem = "root element <" + root + "> is neither <osm> (Lanelet2) nor <commonRoad>";
   }
-  throw MapLoadError({{LoadIssue::Severity::Error, path.string(), "", std::nullopt, problem, {}}});
+  throw MapLoadError({{LoadIssue::Severity::Error, path.string(), "", std::nullopt, problem, line}});
 }
 
 LoadedMap loadMap(const std::filesystem::path& path, const Projector& projector,
