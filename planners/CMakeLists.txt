@@ -12,6 +12,8 @@ arbiter_module(planners SOURCES
   src/corridor_planner.cpp
   src/trajectory_check.cpp
   src/stop_profiles.cpp
+  src/evasive.cpp
   src/scenarios.cpp)
 # Include directories of an imported target are SYSTEM, so Ipopt's warnings do not trip -Werror.
-target_link_libraries(arbiter_planners PUBLIC Eigen3::Eigen PRIVATE PkgConfig::IPOPT)
+# geometry provides the collision checks of EvadeObject (FCL stays inside geometry).
+target_link_libraries(arbiter_planners PUBLIC Eigen3::Eigen arbiter::geometry PRIVATE PkgConfig::IPOPT)

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "polyline.hpp"
+#include "lane_path.hpp"
 
 namespace arbiter::planners {
 
@@ -12,55 +12,6 @@ namespace {
 
 struct Longitudinal {
   double s = 0.0, v = 0.0, a = 0.0;
-};
-
-// A path to drive along: the given polyline, or a straight line along the ego heading when the
-// polyline is unusable. Positions keep the ego's lateral offset from the path.
-class StopPath {
- public:
-  StopPath(const EgoState& ego, const std::vector<Eigen::Vector2d>& path) {
-    const Eigen::Vector2d dir(std::cos(ego.heading), std::sin(ego.heading));
-    points_ = detail::withoutDuplicates(path);
-    bool usable = points_.size() >= 2;
-    for (const auto& p : points_) usable = usable && p.allFinite();
-    if (usable) {
-      lengths_ = detail::cumulativeLengths(points_);
-      const auto proj = detail::project(points_, lengths_, ego.position);
-      s0_ = proj.s;
-      offset_ = proj.lateral;
-      // A path far away or pointing against the ego heading is not "the current lane".
-      const Eigen::Vector2d t = tangent(s0_);
-      usable = proj.distance < 5.0 && t.dot(dir) > 0.5;
-    }
-    if (!usable) {
-      points_ = {ego.position, ego.position + dir};
-      lengths_ = detail::cumulativeLengths(points_);
-      s0_ = 0.0;
-      offset_ = 0.0;
-    }
-  }
-
-  Eigen::Vector2d tangent(double s) const {
-    // Chord over +-1 m: smooth across the polyline's vertices.
-    const Eigen::Vector2d d = detail::pointAt(points_, lengths_, s + 1.0) -
-                              detail::pointAt(points_, lengths_, s - 1.0);
-    return d.norm() > 1e-9 ? Eigen::Vector2d(d.normalized()) : Eigen::Vector2d(1.0, 0.0);
-  }
-  Eigen::Vector2d position(double travelled) const {
-    const double s = s0_ + travelled;
-    const Eigen::Vector2d t = tangent(s);
-    return detail::pointAt(points_, lengths_, s) + offset_ * Eigen::Vector2d(-t.y(), t.x());
-  }
-  double heading(double travelled) const {
-    const Eigen::Vector2d t = tangent(s0_ + travelled);
-    return std::atan2(t.y(), t.x());
-  }
-
- private:
-  std::vector<Eigen::Vector2d> points_;
-  std::vector<double> lengths_;
-  double s0_ = 0.0;
-  double offset_ = 0.0;
 };
 
 double finiteOr(double value, double fallback) { return std::isfinite(value) ? value : fallback; }
@@ -76,7 +27,7 @@ Trajectory stopProfile(EgoState ego, const std::vector<Eigen::Vector2d>& path, d
   const double dt = o.step_time > 0.0 ? o.step_time : 0.1;
   // Start from the current acceleration, limited to what the profile may command.
   Longitudinal st{0.0, ego.speed, std::clamp(finiteOr(ego.acceleration, 0.0), -decel, 2.0)};
-  const StopPath stopPath(ego, path);
+  const detail::LanePath stopPath(ego, path);
 
   Trajectory out;
   const auto maxSteps = static_cast<int>(std::ceil(std::max(o.max_duration, o.min_duration) / dt));

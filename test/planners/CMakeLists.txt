@@ -1,3 +1,3 @@
 arbiter_test(planners_tests
-  SOURCES corridor_planner_test.cpp stop_profiles_test.cpp
+  SOURCES corridor_planner_test.cpp stop_profiles_test.cpp evasive_test.cpp
   LIBRARIES arbiter::planners)
