@@ -39,6 +39,15 @@ struct Entry {
   BoundingBox box;
 };
 
+struct Candidate {
+  LaneletRef ref;
+  bool onRoute;
+  double headingError;
+  double lateral;
+  /// Route lanelets first, then the better aligned, then the nearer centre line.
+  auto key() const { return std::tuple(!onRoute, headingError, lateral); }
+};
+
 }  // namespace
 
 struct LaneletLocator::Impl {
@@ -73,6 +82,22 @@ struct LaneletLocator::Impl {
   static bool inside(const Entry& e, Point2 p) {
     if (!e.box.contains(p)) return false;
     return e.polygon.bounded_side(toCgal(p)) != CGAL::ON_UNBOUNDED_SIDE;
+  }
+
+  /// Calls f for every drivable directed lanelet under the pose within maxHeadingError.
+  template <typename F>
+  void forMatching(const Pose2& pose, const Route* route, double maxHeadingError, F&& f) const {
+    forCandidates(BoundingBox{pose.position, pose.position}, [&](const Entry& e) {
+      if (!e.lanelet->vehicleAccess || !inside(e, pose.position)) return;
+      for (const bool inverted : {false, true}) {
+        const DirectedLanelet* d = map->directed({e.id, inverted});
+        if (d == nullptr) continue;
+        const Polyline::Projection proj = d->centre.project(pose.position);
+        const double error = std::abs(normalizeAngle(pose.yaw - d->centre.headingAt(proj.s)));
+        if (error > maxHeadingError) continue;
+        f(Candidate{d->ref, route != nullptr && route->contains(d->ref), error, proj.distance});
+      }
+    });
   }
 
   static bool footprintInside(const Entry& e, const OrientedBox& box) {
@@ -176,31 +201,21 @@ bool LaneletLocator::containsFootprint(std::span<const Id> lanelets, const Orien
 
 std::optional<LaneletRef> LaneletLocator::locate(const Pose2& pose, const Route* route,
                                                  double maxHeadingError) const {
-  struct Candidate {
-    LaneletRef ref;
-    bool onRoute;
-    double headingError;
-    double lateral;
-  };
   std::optional<Candidate> best;
-  impl_->forCandidates(BoundingBox{pose.position, pose.position}, [&](const Entry& e) {
-    if (!e.lanelet->vehicleAccess || !Impl::inside(e, pose.position)) return;
-    for (const bool inverted : {false, true}) {
-      const DirectedLanelet* d = impl_->map->directed({e.id, inverted});
-      if (d == nullptr) continue;
-      const Polyline::Projection proj = d->centre.project(pose.position);
-      const double error = std::abs(normalizeAngle(pose.yaw - d->centre.headingAt(proj.s)));
-      if (error > maxHeadingError) continue;
-      const Candidate c{d->ref, route != nullptr && route->contains(d->ref), error, proj.distance};
-      // Route lanelets first, then the better aligned, then the nearer centre line.
-      if (!best || std::tuple(!c.onRoute, c.headingError, c.lateral) <
-                       std::tuple(!best->onRoute, best->headingError, best->lateral)) {
-        best = c;
-      }
-    }
+  impl_->forMatching(pose, route, maxHeadingError, [&](const Candidate& c) {
+    if (!best || c.key() < best->key()) best = c;
   });
   if (!best) return std::nullopt;
   return best->ref;
+}
+
+std::vector<LaneletRef> LaneletLocator::candidates(const Pose2& pose, double maxHeadingError) const {
+  std::vector<Candidate> found;
+  impl_->forMatching(pose, nullptr, maxHeadingError, [&](const Candidate& c) { found.push_back(c); });
+  std::sort(found.begin(), found.end(), [](const Candidate& a, const Candidate& b) { return a.key() < b.key(); });
+  std::vector<LaneletRef> refs;
+  for (const Candidate& c : found) refs.push_back(c.ref);
+  return refs;
 }
 
 std::optional<std::pair<LaneletRef, double>> LaneletLocator::nearest(Point2 p,

@@ -4,9 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
+#include "arbiter/geometry/commonroad.hpp"
 #include "arbiter/geometry/corridor.hpp"
 #include "arbiter/geometry/lanelet2.hpp"
 #include "arbiter/geometry/locator.hpp"
@@ -160,6 +162,59 @@ TEST(geometry_ExampleMap, LocatesEveryVehicleLaneletAtItsCentre) {
     if (ref && (ref->id == l.id || locator.contains(ref->id, p))) ++located;
   }
   EXPECT_EQ(located, vehicle);
+}
+
+
+TEST(geometry_ExampleMap, RouteAndCorridorsOfLanelet2sTutorial) {
+  // Lanelet2's routing tutorial routes on this map from lanelet 4984315 to 2925017.
+  const auto path = test::sharedData("lanelet2/mapping_example.osm");
+  ARBITER_REQUIRE_DATA(path);
+  const LaneletMap map = loadLanelet2(path, UtmProjector()).map;
+  const RoutingGraph graph(map);
+  const auto route = graph.route({4984315, false}, {2925017, false});
+  ASSERT_TRUE(route);
+  EXPECT_EQ(route->laneChanges(), 1);
+  EXPECT_GT(route->length(), 100.0);
+  EXPECT_EQ(route->laneChangesNeeded(route->start()), 1);
+  // Consecutive path lanelets are successors or lane-change neighbours of each other.
+  for (std::size_t i = 1; i < route->path().size(); ++i) {
+    const auto edges = graph.edges(route->path()[i - 1].lanelet);
+    const bool linked = std::any_of(edges.begin(), edges.end(), [&](const RoutingEdge& e) {
+      return e.to == route->path()[i].lanelet && e.maneuver == route->path()[i].via;
+    });
+    EXPECT_TRUE(linked) << "step " << i;
+  }
+  const auto c = followLaneCorridor(map, *route, route->start());
+  ASSERT_TRUE(c);
+  EXPECT_EQ(c->laneChangesNeeded, 1);
+  EXPECT_GT(c->length(), 1.0);
+  EXPECT_NEAR(c->speedLimitAt(0.5 * c->length()), 50.0 / 3.6, 1e-9);  // urban default
+  // The reference line lies inside the corridor's lanelets.
+  const LaneletLocator locator(map);
+  for (double s = 0.5; s < c->length(); s += 2.0) {
+    const Point2 p = c->reference.pointAt(s);
+    const bool inside = std::any_of(c->lanelets.begin(), c->lanelets.end(),
+                                    [&](const LaneletRef& r) { return locator.contains(r.id, p); });
+    EXPECT_TRUE(inside) << "s = " << s;
+  }
+}
+
+TEST(geometry_CommonRoadRouting, PlanningProblemsRouteToTheirGoals) {
+  for (const char* file : {"USA_US101-3_3_T-1.xml", "USA_Peach-4_8_T-1.xml"}) {
+    const auto path = test::sharedData(std::string("commonroad/") + file);
+    ARBITER_REQUIRE_DATA(path);
+    const Scenario s = loadCommonRoad(path);
+    const RoutingGraph graph(s.map);
+    const LaneletLocator locator(s.map);
+    const PlanningProblem& p = s.planningProblems.front();
+    std::vector<LaneletRef> goals;
+    for (const GoalState& g : p.goals) {
+      for (Id id : g.lanelets) goals.push_back({id, false});
+    }
+    const RouteQuery q = planRoute(graph, locator, p.initial.position, p.initial.orientation, goals);
+    ASSERT_TRUE(q.route) << file;
+    EXPECT_NE(std::find(goals.begin(), goals.end(), q.route->goal()), goals.end()) << file;
+  }
 }
 
 }  // namespace

@@ -33,13 +33,14 @@ using arbiter::tools::kExitOk;
 
 constexpr const char* kUsage =
     "usage: arbiter map info FILE [--origin LAT,LON]\n"
-    "       arbiter map route FILE --from X,Y[,YAW] --to X,Y [--origin LAT,LON]\n"
+    "       arbiter map route FILE [--from X,Y[,YAW] --to X,Y] [--origin LAT,LON]\n"
     "       arbiter map svg FILE -o OUT.svg [--from X,Y[,YAW] --to X,Y] [--corridors]\n"
     "                       [--whole-map] [--width PIXELS] [--origin LAT,LON]\n\n"
     "FILE is a Lanelet2 OSM map or a CommonRoad 2018b/2020a scenario. Coordinates are metres in\n"
     "the map frame (Lanelet2: UTM around --origin, default 49,8.4); YAW in radians.\n"
     "info prints counts as JSON; route prints the shortest route (lanelet ids, length, lane\n"
-    "changes) as JSON; svg draws lanelets, areas, and the route with its corridors (follow-lane,\n"
+    "changes) as JSON (for a CommonRoad scenario without --from/--to: from the first planning\n"
+    "problem's initial state to its goal); svg draws lanelets, areas, and the route with its corridors (follow-lane,\n"
     "and lane-change ones where allowed) when --from/--to are given; the drawing then shows the\n"
     "route's surroundings unless --whole-map.\n";
 
@@ -121,7 +122,7 @@ Options parse(arbiter::tools::Args args) {
   if (o.command != "info" && o.command != "route" && o.command != "svg") {
     throw UsageError("unknown map command '" + o.command + "'");
   }
-  if (o.command == "route" && (!o.from || !o.to)) throw UsageError("route needs --from and --to");
+
   if (o.command == "svg" && !o.output) throw UsageError("svg needs -o OUT.svg");
   if (o.from.has_value() != o.to.has_value()) throw UsageError("--from and --to go together");
   return o;
@@ -244,6 +245,35 @@ int runMap(arbiter::tools::Args args) {
       return kExitCheckFailed;
     }
     route = q.route;
+  } else if (loaded->scenario && !loaded->scenario->planningProblems.empty()) {
+    // CommonRoad: route the first planning problem, from its initial state to its goal lanelets
+    // (or the lanelets under its goal shapes).
+    const geo::PlanningProblem& p = loaded->scenario->planningProblems.front();
+    const geo::Pose2 start{p.initial.position, p.initial.orientation};
+    std::vector<geo::LaneletRef> goals;
+    for (const auto& g : p.goals) {
+      for (geo::Id id : g.lanelets) goals.push_back({id, false});
+      for (const auto& shape : g.areas) {
+        for (geo::Id id : locator.containing(shape.centre)) goals.push_back({id, false});
+      }
+    }
+    const geo::RouteQuery q = geo::planRoute(graph, locator, start.position, start.yaw, goals);
+    route = q.route;
+    if (!route && o.command == "route") {
+      std::cerr << "arbiter map: " << o.file << ": planning problem " << p.id
+                << (goals.empty()    ? " has no goal position"
+                    : !q.startFound ? " starts off the drivable lanelets"
+                                    : " has no route to its goal")
+                << "; give --from and --to\n";
+      return goals.empty() || !q.startFound ? kExitBadInput : kExitCheckFailed;
+    }
+    if (route) {
+      o.from = start.position;
+      o.to = map.directedAt(route->goal()).centre.pointAt(0.5 * map.directedAt(route->goal()).centre.length());
+    }
+  } else if (o.command == "route") {
+    std::cerr << "arbiter map: route needs --from and --to\n\n" << kUsage;
+    return kExitBadInput;
   }
 
   if (o.command == "route") {

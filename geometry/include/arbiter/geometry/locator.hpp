@@ -42,6 +42,9 @@ class LaneletLocator {
   /// maxHeadingError); lanelets of route win over others. nullopt if none matches.
   std::optional<LaneletRef> locate(const Pose2& pose, const Route* route = nullptr,
                                    double maxHeadingError = 1.0) const;
+  /// Every drivable directed lanelet under the pose whose direction is within maxHeadingError
+  /// of the yaw, best aligned first (where lanelets overlap, e.g. in intersections).
+  std::vector<LaneletRef> candidates(const Pose2& pose, double maxHeadingError = 1.0) const;
   /// Drivable lanelet nearest to p (for points slightly off the map), with its distance.
   std::optional<std::pair<LaneletRef, double>> nearest(Point2 p, double maxDistance = 10.0) const;
 
@@ -57,10 +60,10 @@ class LaneletLocator {
 
 namespace arbiter::geometry {
 
-/// Shortest route from a start position (with heading, if known) to a goal position: every
-/// drivable directed lanelet under the start (heading-aligned if yaw is given) is tried against
-/// every one under the goal. nullopt if either point is off the drivable lanelets or no route
-/// exists; startFound/goalFound tell which.
+/// Shortest route from a start position (with heading, if known) to a goal position or goal
+/// lanelets: every drivable directed lanelet under the start (heading-aligned if yaw is given)
+/// is tried against every one under the goal. No route if either is off the drivable lanelets
+/// or none connects them; startFound/goalFound tell which.
 struct RouteQuery {
   std::optional<Route> route;
   bool startFound = false;
@@ -68,5 +71,7 @@ struct RouteQuery {
 };
 RouteQuery planRoute(const RoutingGraph& graph, const LaneletLocator& locator, Point2 from,
                      std::optional<double> yaw, Point2 to);
+RouteQuery planRoute(const RoutingGraph& graph, const LaneletLocator& locator, Point2 from,
+                     std::optional<double> yaw, std::span<const LaneletRef> goals);
 
 }  // namespace arbiter::geometry
