@@ -21,6 +21,7 @@ struct LocatorOptions {
   bool vehicleLaneletsOnly = false;
 };
 
+/// Holds a pointer to the map, which must outlive it.
 class LaneletLocator {
  public:
   explicit LaneletLocator(const LaneletMap& map, LocatorOptions options = {});

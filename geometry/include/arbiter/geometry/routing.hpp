@@ -68,6 +68,7 @@ class Route {
   std::map<LaneletRef, std::size_t> index_;
 };
 
+/// Holds a reference to the map, which must outlive it.
 class RoutingGraph {
  public:
   explicit RoutingGraph(const LaneletMap& map, RoutingCosts costs = {});
