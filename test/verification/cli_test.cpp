@@ -42,7 +42,7 @@ TEST(Cli, VerifyProvesThePaperGraph) {
   const auto r = cli("verify " + (kGraphs / "paper-automated-driving.json").string());
   EXPECT_EQ(r.exit, 0) << r.out;
   EXPECT_NE(r.out.find("all invariants hold"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("I5         holds"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("I5         holds       smt"), std::string::npos) << r.out;
 }
 
 TEST(Cli, VerifyRejectsABrokenGraphAndReplayShowsIt) {

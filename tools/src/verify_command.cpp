@@ -128,11 +128,11 @@ int runVerify(tools::Args args) {
     }
     std::cout << "encoding: " << report.variables << " variables, " << report.assertions << " assertions, "
               << seconds(report.encodeSeconds) << "\n\n";
-    std::cout << std::left << std::setw(11) << "invariant" << std::setw(10) << "verdict" << std::setw(7) << "engine"
+    std::cout << std::left << std::setw(11) << "invariant" << std::setw(12) << "verdict" << std::setw(7) << "engine"
               << std::setw(10) << "time" << "counterexample\n";
     for (std::size_t i = 0; i < report.results.size(); ++i) {
       const auto& r = report.results[i];
-      std::cout << std::left << std::setw(11) << r.id << std::setw(10) << ver::toString(r.verdict) << std::setw(7)
+      std::cout << std::left << std::setw(11) << r.id << std::setw(12) << ver::toString(r.verdict) << std::setw(7)
                 << r.engine << std::setw(10) << (r.engine == "smt" ? seconds(r.seconds) : "-")
                 << (files[i].empty() ? "-" : files[i]) << '\n';
     }

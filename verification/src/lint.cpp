@@ -1,5 +1,8 @@
 #include "arbiter/verification/lint.hpp"
 
+#include "arbiter/arbitration/abstract.hpp"
+
+#include <functional>
 #include <map>
 
 namespace arbiter::verification {
@@ -142,6 +145,75 @@ std::vector<Finding> lint(const arb::GraphStructure& s) {
     }
   }
   return out;
+}
+
+}  // namespace arbiter::verification
+
+#include <random>
+
+namespace arbiter::verification {
+
+arb::GraphStructure randomStructure(std::size_t behaviors, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const auto uniform = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  arb::GraphStructure s;
+  std::size_t leaves = 0;
+  const auto add = [&](arb::NodeKind kind, std::int32_t parent, const std::string& prefix) {
+    arb::NodeInfo n;
+    n.kind = kind;
+    n.parent = parent;
+    n.name = prefix + std::to_string(s.size());
+    if (parent >= 0) {
+      auto& p = s[static_cast<std::size_t>(parent)];
+      n.indexInParent = static_cast<std::int32_t>(p.children.size());
+      n.depth = p.depth + 1;
+      p.children.push_back(static_cast<std::int32_t>(s.size()));
+      if (p.kind != arb::NodeKind::Sequence && uniform(0, 3) == 0) n.flags = arb::OptionFlag::Interruptable;
+      if (p.kind == arb::NodeKind::Random) n.weight = static_cast<double>(uniform(1, 4));
+    }
+    if (kind == arb::NodeKind::Cost) {
+      n.hysteresis = static_cast<double>(uniform(0, 2)) * 0.5;
+      n.minDwell = uniform(0, 2) == 0 ? 1.0 : 0.0;
+    }
+    if (kind == arb::NodeKind::Random) n.seed = rng();
+    if (kind == arb::NodeKind::Behavior) {
+      ++leaves;
+      n.contracts.neverCommits = uniform(0, 5) == 0;
+      n.contracts.noThrow = uniform(0, 2) == 0;
+    }
+    s.push_back(n);
+    return static_cast<std::int32_t>(s.size() - 1);
+  };
+  // Pre-order by construction: a depth-first recursion.
+  const std::function<void(std::int32_t, int)> grow = [&](std::int32_t parent, int depth) {
+    const int count = uniform(2, 6);
+    for (int k = 0; k < count && leaves + 1 < behaviors; ++k) {
+      if (depth < 4 && uniform(0, 2) == 0) {
+        const arb::NodeKind kinds[] = {arb::NodeKind::Priority, arb::NodeKind::Sequence, arb::NodeKind::Random,
+                                       arb::NodeKind::Cost};
+        const auto kind = kinds[uniform(0, 3)];
+        const char* prefix = kind == arb::NodeKind::Priority ? "P" : kind == arb::NodeKind::Sequence ? "S"
+                             : kind == arb::NodeKind::Random ? "R" : "C";
+        grow(add(kind, parent, prefix), depth + 1);
+      } else {
+        add(arb::NodeKind::Behavior, parent, "b");
+      }
+    }
+  };
+  add(arb::NodeKind::Priority, -1, "Root");
+  while (leaves + 1 < behaviors) {
+    const arb::NodeKind kinds[] = {arb::NodeKind::Priority, arb::NodeKind::Cost, arb::NodeKind::Sequence,
+                                   arb::NodeKind::Random};
+    const auto kind = kinds[uniform(0, 3)];
+    grow(add(kind, 0, kind == arb::NodeKind::Priority ? "P" : kind == arb::NodeKind::Cost ? "C"
+                        : kind == arb::NodeKind::Sequence ? "S" : "R"), 1);
+  }
+  const auto f = add(arb::NodeKind::Behavior, 0, "SafeStop");
+  s[static_cast<std::size_t>(f)].name = "SafeStop";
+  s[static_cast<std::size_t>(f)].contracts = arb::Contracts::lastResort();
+  // Empty arbitrators can appear when the budget ran out: give each one behavior.
+  arb::validateStructure(s);
+  return s;
 }
 
 }  // namespace arbiter::verification

@@ -115,7 +115,7 @@ class Generator {
     out_ << "#define ROWS " << rows.size() << "\n"
          << "bool tInv[" << total << "]; bool tCom[" << total << "]; bool tAcc[" << total << "]; bool tNan[" << total
          << "]; int tCost[" << total << "];\n";
-    out_ << "inline loadTable() {\n  d_step {\n";
+    out_ << "inline loadTable() {\n  d_step {  /* deterministic assignments only */\n    skip;\n";
     for (std::size_t r = 0; r < rows.size(); ++r) {
       if (rows[r].nodes.size() != static_cast<std::size_t>(n_)) {
         throw std::invalid_argument("promela: table row " + std::to_string(r) + " has " +

@@ -137,6 +137,7 @@ class Encoding {
   std::vector<z3::expr> contracts;   // C1, C2, C4 as input assumptions
   std::vector<z3::expr> invariant;   // Inv of the state before the tick
   std::vector<z3::expr> invariantNext;
+  std::vector<std::int32_t> invariantNextNode;  // the arbitrator of each invariantNext entry
   std::vector<z3::func_decl> declared_;
 
   [[nodiscard]] bool isLeaf(std::size_t i) const { return s_[i].kind == arb::NodeKind::Behavior; }
@@ -353,13 +354,25 @@ class Encoding {
       step.push_back(*n.sinceNext ==
                      z3::ite(*n.onNew && !(*n.w && *n.active == *n.sel), now, *n.since));
       const auto count = static_cast<std::int64_t>(info.children.size());
-      invariantNext.push_back(z3::implies(*n.wNext, *n.activeNext >= 0 && *n.activeNext < intVal(count)));
-      invariantNext.push_back(z3::implies(!*n.wNext, *n.activeNext == -1));
+      invariantNext.push_back(z3::implies(*n.wNext, *n.activeNext >= 0 && *n.activeNext < intVal(count)) &&
+                              z3::implies(!*n.wNext, *n.activeNext == -1));
+      invariantNextNode.push_back(static_cast<std::int32_t>(i));
     }
   }
 
  public:
   // ----- properties: each a list of violations (one per node/rule), any of them true = violated
+
+  std::vector<Named> violationsInv() {
+    std::vector<Named> v;
+    for (std::size_t k = 0; k < invariantNext.size(); ++k) {
+      const auto i = invariantNextNode[k];
+      v.push_back({!invariantNext[k], "after the tick, '" + s_[static_cast<std::size_t>(i)].name +
+                                          "' breaks Inv (G1): in control without a valid active option, or not in "
+                                          "control with one", i});
+    }
+    return v;
+  }
 
   std::vector<Named> violationsI1() {
     std::vector<Named> v;
@@ -681,15 +694,22 @@ struct Checker {
   }
 };
 
+/// Runs one query per arbitrator (sound: the disjunction of all violations is satisfiable iff
+/// one group's is), stopping at the first violated group. Much faster than one big query.
+void runSplit(Checker& checker, CheckResult& result, const std::vector<Named>& violations) {
+  std::map<std::int32_t, std::vector<Named>> parts;
+  for (const auto& v : violations) parts[v.node].push_back(v);
+  for (const auto& [node, part] : parts) {
+    checker.run(result, part);
+    if (result.verdict != CheckResult::Verdict::Holds) return;
+  }
+  if (parts.empty()) result.verdict = CheckResult::Verdict::Holds;
+}
+
 void addAll(z3::solver& solver, const std::vector<z3::expr>& items) {
   for (const auto& e : items) solver.add(e);
 }
 
-z3::expr conjunction(z3::context& ctx, const std::vector<z3::expr>& items) {
-  z3::expr_vector v(ctx);
-  for (const auto& e : items) v.push_back(e);
-  return items.empty() ? ctx.bool_val(true) : z3::mk_and(v);
-}
 
 }  // namespace
 
@@ -706,6 +726,8 @@ VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptio
   arb::validateStructure(structure);
   VerifyReport report;
   const auto t0 = Clock::now();
+  // The older arithmetic solver is faster on these queries (equalities over small integers).
+  z3::set_param("smt.arith.solver", 2);
   z3::context ctx;
   Encoding enc(ctx, structure, options.mutation);
   z3::solver solver(ctx);
@@ -724,7 +746,7 @@ VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptio
 
   {
     auto& r = row("Inv", "structural invariant G1 is inductive");
-    checker.run(r, {{!conjunction(ctx, enc.invariantNext), "the state after the tick violates Inv (G1)"}});
+    runSplit(checker, r, enc.violationsInv());
   }
   { auto& r = row("I1", "never no decision");
     checker.run(r, enc.violationsI1()); }
@@ -747,11 +769,11 @@ VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptio
     }
   }
   { auto& r = row("I3", "commitment respected");
-    checker.run(r, enc.violationsI3()); }
+    runSplit(checker, r, enc.violationsI3()); }
   { auto& r = row("I4", "only applicable (and accepted) options are selected");
-    checker.run(r, enc.violationsI4()); }
+    runSplit(checker, r, enc.violationsI4()); }
   { auto& r = row("I5", "scheme order (priority, sequence, cost; random candidates)");
-    checker.run(r, enc.violationsI5()); }
+    runSplit(checker, r, enc.violationsI5()); }
   {
     auto& r = row("I2-witness", "the fallback can be selected (satisfiable)");
     if (fallback < 0) {
@@ -795,7 +817,7 @@ std::string exportSmtlib(const arb::GraphStructure& structure, const EncodingOpt
   const auto query = [&](const std::string& id, const z3::expr& e) {
     out << "(echo \"" << id << "\")\n(push 1)\n(assert " << e << ")\n(check-sat)\n(pop 1)\n";
   };
-  query("Inv", !conjunction(ctx, enc.invariantNext));
+  query("Inv", disjunction(ctx, enc.violationsInv()));
   query("I1", disjunction(ctx, enc.violationsI1()));
   const auto fallback = fallbackOf(structure);
   if (fallback >= 0) {

@@ -127,3 +127,53 @@ std::vector<std::int32_t> replayInKernel(const arb::GraphStructure& structure, c
 }
 
 }  // namespace arbiter::verification
+
+namespace arbiter::verification {
+
+bool SpinVerification::allPassed() const {
+  for (const auto& m : models) {
+    for (const auto& r : m.results) {
+      if (!r.passed) return false;
+    }
+  }
+  return !models.empty();
+}
+
+SpinVerification verifyWithSpin(const arb::GraphStructure& structure, bool compositional, const SpinOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  SpinVerification out;
+  const auto check = [&](std::int32_t node, const arb::GraphStructure& s, const PromelaOptions& po, std::size_t size) {
+    SpinModelReport report;
+    report.node = node;
+    report.name = structure[static_cast<std::size_t>(node)].name;
+    report.options = size;
+    report.compositional = po.freeOptions;
+    const auto model = toPromela(s, po);
+    SpinOptions o = options;
+    o.workDir = (fs::path(options.workDir) / ("model-" + std::to_string(node))).string();
+    const auto before = std::chrono::steady_clock::now();
+    report.results = runSpin(model, o);
+    double pan = 0.0;
+    for (const auto& r : report.results) pan += r.seconds;
+    report.compileSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - before).count() - pan;
+    out.models.push_back(std::move(report));
+  };
+  if (!compositional) {
+    check(0, structure, PromelaOptions{}, structure.size());
+  } else {
+    for (std::size_t i = 0; i < structure.size(); ++i) {
+      if (structure[i].kind == arb::NodeKind::Behavior) continue;
+      PromelaOptions po;
+      po.freeOptions = true;
+      po.checkRootInvariants = i == 0;
+      po.title = "compositional model of '" + structure[i].name + "'";
+      check(static_cast<std::int32_t>(i), isolateArbitrator(structure, static_cast<std::int32_t>(i)), po,
+            structure[i].children.size());
+    }
+    if (out.models.empty()) check(0, structure, PromelaOptions{}, structure.size());  // a lone behavior
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace arbiter::verification

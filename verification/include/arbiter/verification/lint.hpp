@@ -50,3 +50,12 @@ bool isLastResort(const arb::NodeInfo& node) noexcept;
 bool hasErrors(const std::vector<Finding>& findings) noexcept;
 
 }  // namespace arbiter::verification
+
+namespace arbiter::verification {
+
+/// A reproducible random well-formed graph of about `behaviors` behaviors for benchmarks: a
+/// priority root over subtrees of all four schemes (depth <= 4, 2-6 options per arbitrator),
+/// ending in a last-resort SafeStop.
+arb::GraphStructure randomStructure(std::size_t behaviors, std::uint64_t seed);
+
+}  // namespace arbiter::verification

@@ -127,3 +127,31 @@ std::vector<ModelTick> simulate(const PromelaModel& model, const std::string& wo
 std::vector<std::int32_t> replayInKernel(const arbitration::GraphStructure& structure, const std::vector<ModelTick>& ticks);
 
 }  // namespace arbiter::verification
+
+namespace arbiter::verification {
+
+/// SPIN's verdicts on the model of one arbitrator (compositional) or of the whole graph.
+struct SpinModelReport {
+  std::int32_t node = 0;     ///< the model's root in the graph (0 for the whole graph)
+  std::string name;
+  std::size_t options = 0;   ///< options of that arbitrator (compositional), nodes otherwise
+  bool compositional = true;
+  double compileSeconds = 0.0;  ///< spin -a and the C compiler
+  std::vector<SpinResult> results;
+};
+
+struct SpinVerification {
+  std::vector<SpinModelReport> models;
+  double seconds = 0.0;
+  [[nodiscard]] bool allPassed() const;
+};
+
+/// Checks the graph with SPIN: compositionally (one model per arbitrator, options as free
+/// behaviors; docs/verification.md gives the argument) or as one model of the whole graph.
+SpinVerification verifyWithSpin(const arbitration::GraphStructure& structure, bool compositional,
+                                const SpinOptions& options);
+
+/// The default: compositional for graphs with more than this many behaviors.
+inline constexpr std::size_t kMonolithicBehaviorLimit = 8;
+
+}  // namespace arbiter::verification
