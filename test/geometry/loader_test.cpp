@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 
 #include "arbiter/geometry/commonroad.hpp"
 #include "arbiter/geometry/lanelet2.hpp"
@@ -335,6 +337,41 @@ TEST(geometry_BrokenFileDetails, LenientModeReturnsTheIssuesAndLeavesBrokenEleme
   ASSERT_EQ(r.issues.size(), 2u);  // the way and the lanelet that uses it
   EXPECT_EQ(r.issues[1].element, "lanelet");
   EXPECT_NE(r.issues[1].message.find("could not be loaded"), std::string::npos);
+}
+
+// Damaged copies of the real map, built in memory: every cut and every removed node must give an
+// error naming what is missing, never a crash and never a quietly smaller map.
+TEST(geometry_BrokenFileDetails, DamagedExampleMapsAlwaysFailLoudly) {
+  const auto path = sharedData("lanelet2/mapping_example.osm");
+  ARBITER_REQUIRE_DATA(path);
+  std::ifstream in(path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const UtmProjector projector;
+  for (const double fraction : {0.05, 0.3, 0.5, 0.77, 0.99}) {
+    std::vector<LoadIssue> issues;
+    const auto cut = static_cast<std::size_t>(fraction * static_cast<double>(text.size()));
+    const osm::File raw = osm::parseString(text.substr(0, cut), "cut.osm", issues);
+    ASSERT_TRUE(hasErrors(issues)) << "cut at " << cut;
+    EXPECT_EQ(issues.front().message.rfind("not well-formed XML", 0), 0u);
+  }
+  // Remove the definition of nodes that ways use.
+  for (const char* node : {"39000", "9205694161876915621", "43134"}) {
+    const std::string key = std::string("<node id='") + node + "'";
+    const auto begin = text.find(key);
+    ASSERT_NE(begin, std::string::npos) << node;
+    const auto end = text.find('\n', begin);
+    const std::string damaged = text.substr(0, begin) + text.substr(end + 1);
+    std::vector<LoadIssue> issues;
+    const osm::File raw = osm::parseString(damaged, "damaged.osm", issues);
+    EXPECT_FALSE(hasErrors(issues));
+    try {
+      (void)buildLanelet2Map(raw, projector, {}, issues);
+      ADD_FAILURE() << "map without node " << node << " loaded";
+    } catch (const MapLoadError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("refers to missing node ") + node), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 TEST(geometry_BrokenFileDetails, SyntaxErrorsNameTheLine) {
