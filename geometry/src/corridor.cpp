@@ -82,6 +82,28 @@ std::pair<std::vector<LaneletRef>, int> routeLane(const LaneletMap& map, const R
   return {lane, needed};
 }
 
+/// Drops the part of the corridor before arc length s0 of its reference; s = 0 is then s0.
+void trim(Corridor& c, double s0) {
+  if (s0 <= 0.0 || c.reference.size() < 2) return;
+  s0 = std::min(s0, c.reference.length());
+  const Point2 start = c.reference.pointAt(s0);
+  Polyline reference = c.reference.slice(s0, c.reference.length());
+  std::vector<double> speeds;
+  speeds.reserve(reference.size());
+  for (const double s : reference.arcLengths()) speeds.push_back(c.speedLimitAt(s0 + s));
+  c.left = c.left.slice(c.left.project(start).s, c.left.length());
+  c.right = c.right.slice(c.right.project(start).s, c.right.length());
+  c.reference = std::move(reference);
+  c.speedLimits = std::move(speeds);
+  c.egoLaneEnd = std::max(0.0, c.egoLaneEnd - s0);
+}
+
+/// Arc length on the ego lanelet's centre line where the corridor starts.
+double startOffset(const LaneletMap& map, LaneletRef ego, const CorridorOptions& options) {
+  if (!options.from) return 0.0;
+  return std::max(0.0, map.directedAt(ego).centre.project(*options.from).s - options.behind);
+}
+
 }  // namespace
 
 std::optional<Corridor> followLaneCorridor(const LaneletMap& map, const Route& route,
@@ -89,16 +111,18 @@ std::optional<Corridor> followLaneCorridor(const LaneletMap& map, const Route& r
   if (!route.contains(ego) || map.directed(ego) == nullptr) return std::nullopt;
   Corridor c;
   c.kind = Corridor::Kind::FollowLane;
-  std::tie(c.lanelets, c.laneChangesNeeded) = routeLane(map, route, ego, options.maxLength);
+  const double offset = startOffset(map, ego, options);
+  std::tie(c.lanelets, c.laneChangesNeeded) = routeLane(map, route, ego, options.maxLength + offset);
   fillGeometry(map, c.lanelets, c);
   c.egoLaneEnd = c.reference.length();
+  trim(c, offset);
   return c;
 }
 
 Corridor laneCorridor(const LaneletMap& map, LaneletRef start, const CorridorOptions& options) {
   Corridor c;
   c.lanelets.push_back(start);
-  double length = map.directedAt(start).centre.length();
+  double length = map.directedAt(start).centre.length() - startOffset(map, start, options);
   for (LaneletRef cur = start; length < options.maxLength;) {
     const DirectedLanelet& d = map.directedAt(cur);
     const auto next = std::find_if(d.successors.begin(), d.successors.end(), [&](const LaneletRef& s) {
@@ -113,6 +137,7 @@ Corridor laneCorridor(const LaneletMap& map, LaneletRef start, const CorridorOpt
   }
   fillGeometry(map, c.lanelets, c);
   c.egoLaneEnd = c.reference.length();
+  trim(c, startOffset(map, start, options));
   return c;
 }
 
@@ -123,12 +148,18 @@ std::optional<Corridor> laneChangeCorridor(const LaneletMap& map, const Route& r
   const auto target = changeTarget(map, ego, side);
   if (!target) return std::nullopt;
 
-  // Target lane: along the route if it is on it, else simply down the lane.
+  // Target lane: along the route if it is on it, else simply down the lane (untrimmed: the
+  // whole corridor is trimmed at the end).
+  CorridorOptions whole = options;
+  whole.from.reset();
+  const double offset = startOffset(map, ego, options);
+  whole.maxLength += offset;
+  if (options.from) cutAfter += map.directedAt(ego).centre.project(*options.from).s;
   Corridor targetLane;
   if (route.contains(*target)) {
-    targetLane = *followLaneCorridor(map, route, *target, options);
+    targetLane = *followLaneCorridor(map, route, *target, whole);
   } else {
-    targetLane = laneCorridor(map, *target, options);
+    targetLane = laneCorridor(map, *target, whole);
   }
   // Ego lane up to the cut.
   Corridor egoLane;
@@ -168,6 +199,9 @@ std::optional<Corridor> laneChangeCorridor(const LaneletMap& map, const Route& r
   } else {
     c.right = targetLane.right;
     c.left = std::move(near);
+  }
+  if (options.from) {
+    trim(c, std::max(0.0, c.reference.project(*options.from).s - options.behind));
   }
   return c;
 }

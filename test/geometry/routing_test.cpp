@@ -111,6 +111,29 @@ TEST_F(geometry_TwoLanes, LaneChangeCorridorCutsTheEgoLane) {
   EXPECT_FALSE(laneChangeCorridor(map_, *route, {1002, false}, Side::Left, 30.0));
 }
 
+TEST_F(geometry_TwoLanes, CorridorsCanStartAtTheEgo) {
+  const auto route = graph_.route({1010, false}, {1020, false});
+  ASSERT_TRUE(route);
+  const Point2 ego = map_.directedAt({1010, false}).centre.pointAt(30.0);
+  CorridorOptions options;
+  options.from = ego;
+  options.behind = 10.0;
+  const auto c = followLaneCorridor(map_, *route, {1010, false}, options);
+  ASSERT_TRUE(c);
+  EXPECT_NEAR(c->length(), 80.0, 1.0);  // 100 m of lane, starting 10 m behind s = 30
+  EXPECT_NEAR(c->reference.project(ego).s, 10.0, 0.05);
+  EXPECT_EQ(c->speedLimits.size(), c->reference.size());
+  EXPECT_NEAR(c->speedLimitAt(5.0), 30.0 / 3.6, 1e-9);
+  EXPECT_NEAR(distance(c->left.front(), c->reference.front()), 1.75, 0.05);
+  EXPECT_NEAR(distance(c->right.front(), c->reference.front()), 1.75, 0.05);
+  // The lane change must now happen within 30 m of the ego.
+  const auto lc = laneChangeCorridor(map_, *route, {1010, false}, Side::Right, 30.0, options);
+  ASSERT_TRUE(lc);
+  EXPECT_NEAR(lc->reference.project(ego).s, 10.0, 0.1);
+  EXPECT_NEAR(lc->egoLaneEnd, 40.0, 0.5);
+  EXPECT_NEAR(lc->length(), 200.0 - 20.0, 1.5);
+}
+
 TEST_F(geometry_TwoLanes, LocatesPointsAndTheEgoLanelet) {
   EXPECT_EQ(locator_.containing({25.0, 1.75}), std::vector<Id>{1000});
   EXPECT_EQ(locator_.containing({25.0, 5.0}), std::vector<Id>{1010});

@@ -42,7 +42,12 @@ struct Corridor {
 };
 
 struct CorridorOptions {
-  double maxLength = 500.0;  ///< stop adding lanelets once the corridor is this long
+  double maxLength = 500.0;  ///< stop adding lanelets once the corridor is this long (from its start)
+  /// Ego position: when given, the corridor starts `behind` metres before the ego's projection
+  /// onto it (instead of at the start of the ego lanelet), maxLength and a lane change's cut
+  /// are measured from there, and s = 0 is that start.
+  std::optional<Point2> from;
+  double behind = 10.0;
 };
 
 /// nullopt if ego is not a lanelet of the route.
@@ -50,7 +55,8 @@ std::optional<Corridor> followLaneCorridor(const LaneletMap& map, const Route& r
                                            LaneletRef ego, const CorridorOptions& options = {});
 
 /// nullopt if ego has no same-direction neighbour on that side across which a lane change is
-/// allowed. cutAfter is measured from the start of the ego lanelet.
+/// allowed. cutAfter is measured from the start of the ego lanelet, or from the ego's
+/// position when options.from is given.
 std::optional<Corridor> laneChangeCorridor(const LaneletMap& map, const Route& route,
                                            LaneletRef ego, Side side, double cutAfter,
                                            const CorridorOptions& options = {});
