@@ -13,6 +13,7 @@ arbiter_module(planners SOURCES
   src/trajectory_check.cpp
   src/stop_profiles.cpp
   src/evasive.cpp
+  src/geometry_adapter.cpp
   src/scenarios.cpp)
 # Include directories of an imported target are SYSTEM, so Ipopt's warnings do not trip -Werror.
 # geometry provides the collision checks of EvadeObject (FCL stays inside geometry).
