@@ -8,5 +8,6 @@ arbiter_module(properties SOURCES
   src/harness.cpp
   src/checks.cpp
   src/properties.cpp
-  src/stateful.cpp)
-target_link_libraries(arbiter_properties PUBLIC arbiter::arbitration rapidcheck)
+  src/stateful.cpp
+  src/runner.cpp)
+target_link_libraries(arbiter_properties PUBLIC arbiter::arbitration rapidcheck PRIVATE arbiter::examples)

@@ -4,6 +4,8 @@
 #include "arbiter/properties/properties.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <ostream>
 
 #include "arbiter/properties/reference.hpp"
 #include "arbiter/properties/stateful.hpp"
@@ -11,6 +13,14 @@
 namespace arbiter::properties {
 
 namespace {
+
+// Named picks, so counterexamples read "start: restored state" instead of "bool: true".
+enum class Start : std::uint8_t { Initial, Restored };
+enum class VerifierMode : std::uint8_t { Rejects, Throws };
+void showValue(Start s, std::ostream& os) { os << (s == Start::Initial ? "initial state, t=0" : "restored state, t=10"); }
+void showValue(VerifierMode m, std::ostream& os) {
+  os << (m == VerifierMode::Rejects ? "rejects commands marked x" : "throws on commands marked x (V3)");
+}
 
 struct Case {
   arb::GraphStructure structure;
@@ -30,7 +40,7 @@ Case drawCase(const Scope& scope, bool wellFormed, InputConfig inputs = {}) {
   inputs.allowFaults = inputs.allowFaults && scope.shape.allowFaults;
   // Half of the cases start from a random state satisfying Inv (restore), the rest from the
   // initial state; shrinking prefers the initial state.
-  if (*rc::gen::weightedElement<bool>({{1, false}, {1, true}})) {
+  if (*rc::gen::element(Start::Initial, Start::Restored) == Start::Restored) {
     c.options.start = *genInvState(c.structure);
     c.options.startTime = kRestoredStart;
   }
@@ -53,7 +63,7 @@ void noExceptionEscapes(const Scope& scope) {
   InputConfig inputs;
   inputs.allowFaults = true;
   auto c = drawCase(scope, false, inputs);
-  c.options.harness.verifierThrows = *rc::gen::arbitrary<bool>();
+  c.options.harness.verifierThrows = *rc::gen::element(VerifierMode::Rejects, VerifierMode::Throws) == VerifierMode::Throws;
   require(check::exceptions(runCase(c)));
 }
 

@@ -109,7 +109,7 @@ void statefulLifecycle(const Scope& scope) {
   const auto s = scope.graph ? *scope.graph : *genGraphStructure(scope.shape);
   LifecycleModel model{s, initialState(s), 0.0, std::vector<int>(s.size(), 0)};
   LifecycleSut sut{Harness(s)};
-  if (*rc::gen::weightedElement<bool>({{2, false}, {1, true}})) {
+  if (*rc::gen::weightedElement<bool>({{2, false}, {1, true}})) {  // start from a restored Inv state
     model.state = *genInvState(s);
     model.time = kRestoredStart;
     for (auto i : controlPath(s, model.state)) model.balance[static_cast<std::size_t>(i)] = 1;
