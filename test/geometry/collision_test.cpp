@@ -138,6 +138,23 @@ TEST(geometry_Collision, RealScenarioPredictions) {
                                             objects[i].prediction, others);
     EXPECT_FALSE(r.collision) << "obstacle " << objects[i].id << " hits " << r.firstCollisionObject.value_or(0);
   }
+  // Gap test on the ego's lane neighbours: the recorded traffic gives leaders and followers.
+  const auto& map = s.map;
+  std::size_t withLeader = 0;
+  std::size_t withFollower = 0;
+  for (const Lanelet& l : map.lanelets()) {
+    const Corridor lane = laneCorridor(map, {l.id, false});
+    // The recorded vehicles are 30-100 m down the 197 m road: put the ego among them.
+    const Pose2 ego{lane.reference.pointAt(0.3 * lane.length()), lane.reference.headingAt(0.3 * lane.length())};
+    const LaneGaps gaps = laneGaps(lane, ego, 10.0, {4.5, 1.8}, objects, 0.0);
+    if (gaps.leader) {
+      ++withLeader;
+      EXPECT_GT(gaps.leader->objectS, lane.reference.project(ego.position).s);
+    }
+    withFollower += gaps.follower ? 1 : 0;
+  }
+  EXPECT_GT(withLeader, 0u);
+  EXPECT_GT(withFollower, 0u);
   // The planning problem's initial state is clear of every recorded vehicle at t = 0.
   const PlanningProblem& p = s.planningProblems.front();
   const std::vector<TimedPose> standing{{0.0, {p.initial.position, p.initial.orientation}, 0.0}};

@@ -212,6 +212,14 @@ TEST(geometry_ExampleMap, RouteAndCorridorsOfLanelet2sTutorial) {
   EXPECT_EQ(c->laneChangesNeeded, 1);
   EXPECT_GT(c->length(), 1.0);
   EXPECT_NEAR(c->speedLimitAt(0.5 * c->length()), 50.0 / 3.6, 1e-9);  // urban default
+  // The needed change is possible from the start: its lane-change corridor needs none after it.
+  std::optional<Corridor> change;
+  for (const Side side : {Side::Left, Side::Right}) {
+    if (auto lc = laneChangeCorridor(map, *route, route->start(), side, 40.0)) change = lc;
+  }
+  ASSERT_TRUE(change);
+  EXPECT_EQ(change->laneChangesNeeded, 0);
+  EXPECT_GT(change->length(), c->length());
   // The reference line lies inside the corridor's lanelets.
   const LaneletLocator locator(map);
   for (double s = 0.5; s < c->length(); s += 2.0) {
