@@ -30,3 +30,16 @@ if(TARGET arbiter_properties)
   gtest_discover_tests(verification_conformance_tests DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "RC_PARAMS=${ARBITER_CONFORMANCE_RC_PARAMS}" LABELS properties)
 endif()
+
+# SPIN: the Promela model of the paper's and broken graphs, trails replayed in the kernel, and
+# (with properties/) the conformance of SPIN simulations to the kernel.
+arbiter_test(verification_spin_tests SOURCES spin_test.cpp LIBRARIES arbiter::verification arbiter::examples)
+if(TARGET arbiter_properties)
+  add_executable(verification_spin_conformance_tests spin_conformance_test.cpp)
+  target_link_libraries(verification_spin_conformance_tests PRIVATE arbiter::verification arbiter::properties
+    rapidcheck_gtest rapidcheck GTest::gtest GTest::gtest_main)
+  set_target_properties(verification_spin_conformance_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/test-bin)
+  arbiter_warnings(verification_spin_conformance_tests)
+  gtest_discover_tests(verification_spin_conformance_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "RC_PARAMS=seed=2026 max_success=60" LABELS properties)
+endif()

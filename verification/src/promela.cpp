@@ -561,6 +561,9 @@ class Generator {
   }
 
   void ltl() {
+    // All invariants in one claim: one search instead of one per property when they all hold.
+    out_ << comment("every invariant flag at once (checked first; each one alone only if this fails)") << "\n"
+         << "ltl all_invariants { [] (okI1 && okI2 && okI3 && okI4 && okI5) }\n";
     for (const auto& p : props_) {
       out_ << comment(p.invariant + ": " + p.description) << "\n";
       if (p.name == "I1_never_no_decision") out_ << "ltl " << p.name << " { [] okI1 }\n";

@@ -1,5 +1,6 @@
 // Running SPIN on generated models, and replaying what it found in the real kernel.
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -27,8 +28,8 @@ std::string quote(const std::string& s) {
 // Runs `command` in `dir` with a time limit; returns (exit code, combined output).
 std::pair<int, std::string> run(const std::string& dir, const std::string& command, int timeoutSeconds) {
   const auto log = (fs::path(dir) / "command.log").string();
-  const std::string full = "cd " + quote(dir) + " && timeout " + std::to_string(timeoutSeconds) + " " + command + " > " +
-                           quote(log) + " 2>&1";
+  const std::string full = "cd " + quote(dir) + " && timeout " + std::to_string(timeoutSeconds) + " " + command +
+                           " > " + quote(log) + " 2>&1";
   const int status = std::system(full.c_str());
   std::ifstream in(log);
   std::stringstream text;
@@ -40,6 +41,41 @@ std::pair<int, std::string> run(const std::string& dir, const std::string& comma
 std::uint64_t number(const std::string& text, const std::regex& pattern) {
   std::smatch m;
   return std::regex_search(text, m, pattern) ? std::stoull(m[1]) : 0;
+}
+
+SpinResult check(const PromelaModel& model, const PromelaProperty& p, const SpinOptions& options) {
+  static const std::regex errors(R"(errors: (\d+))");
+  static const std::regex stored(R"((\d+) states, stored)");
+  static const std::regex transitions(R"((\d+) transitions \(= stored\+matched\))");
+  static const std::regex memory(R"(([\d.]+)\s+total actual memory usage)");
+  SpinResult r;
+  r.property = p.name;
+  r.invariant = p.invariant;
+  r.expectViolation = p.expectViolation;
+  fs::remove(fs::path(options.workDir) / "model.pml.trail");
+  const auto start = std::chrono::steady_clock::now();
+  auto [code, out] = run(options.workDir, "./pan -a -N " + p.name + " -m1000000 -w" + std::to_string(options.hashBits),
+                         options.timeoutSeconds);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::smatch m;
+  if (code != 0 || !std::regex_search(out, m, errors)) {
+    r.error = code == 124 ? "pan timed out after " + std::to_string(options.timeoutSeconds) + " s"
+                          : "pan gave no verdict (exit " + std::to_string(code) + "):\n" + out;
+    return r;
+  }
+  r.violated = std::stoull(m[1]) > 0;  // pan exits 0 even when it found errors: read the line
+  r.states = number(out, stored);
+  r.transitions = number(out, transitions);
+  std::smatch mm;
+  if (std::regex_search(out, mm, memory)) r.memoryMb = std::stod(mm[1]);
+  if (r.violated && fs::exists(fs::path(options.workDir) / "model.pml.trail")) {
+    // With ltl blocks, plain `spin -t` replays the trail (PITFALLS.md).
+    auto [tcode, trail] = run(options.workDir, "spin -t model.pml", 120);
+    if (tcode == 0) r.trail = parseModelOutput(trail, model.structure);
+    fs::rename(fs::path(options.workDir) / "model.pml.trail", fs::path(options.workDir) / (p.name + ".trail"));
+  }
+  r.passed = r.violated == r.expectViolation;
+  return r;
 }
 
 }  // namespace
@@ -57,40 +93,26 @@ std::vector<SpinResult> runSpin(const PromelaModel& model, const SpinOptions& op
   if (ccCode != 0) throw std::runtime_error("compiling pan.c failed:\n" + ccOut);
 
   std::vector<SpinResult> results;
-  static const std::regex errors(R"(errors: (\d+))");
-  static const std::regex stored(R"((\d+) states, stored)");
-  static const std::regex transitions(R"((\d+) transitions \(= stored\+matched\))");
-  static const std::regex memory(R"(([\d.]+)\s+total actual memory usage)");
+  // First all invariants in one search; when that claim holds, each of them holds.
+  SpinResult together;
+  bool allHold = false;
+  const auto invariants = std::count_if(model.properties.begin(), model.properties.end(),
+                                        [](const PromelaProperty& p) { return !p.expectViolation; });
+  if (invariants > 1) {
+    together = check(model, {"all_invariants", "", "", false}, options);
+    allHold = together.error.empty() && !together.violated;
+  }
   for (const auto& p : model.properties) {
-    SpinResult r;
-    r.property = p.name;
-    r.invariant = p.invariant;
-    r.expectViolation = p.expectViolation;
-    fs::remove(fs::path(options.workDir) / "model.pml.trail");
-    const auto start = std::chrono::steady_clock::now();
-    auto [code, out] = run(options.workDir, "./pan -a -N " + p.name + " -m1000000 -w" + std::to_string(options.hashBits),
-                           options.timeoutSeconds);
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::smatch m;
-    if (code != 0 || !std::regex_search(out, m, errors)) {
-      r.error = code == 124 ? "pan timed out after " + std::to_string(options.timeoutSeconds) + " s"
-                            : "pan gave no verdict (exit " + std::to_string(code) + "):\n" + out;
+    if (allHold && !p.expectViolation) {
+      SpinResult r = together;
+      r.property = p.name;
+      r.invariant = p.invariant;
+      r.passed = true;
+      r.checkedTogether = true;
       results.push_back(std::move(r));
       continue;
     }
-    r.violated = std::stoull(m[1]) > 0;  // pan exits 0 even when it found errors: read the line
-    r.states = number(out, stored);
-    r.transitions = number(out, transitions);
-    std::smatch mm;
-    if (std::regex_search(out, mm, memory)) r.memoryMb = std::stod(mm[1]);
-    if (r.violated && fs::exists(fs::path(options.workDir) / "model.pml.trail")) {
-      // With ltl blocks, plain `spin -t` replays the trail (PITFALLS.md).
-      auto [tcode, trail] = run(options.workDir, "spin -t model.pml", 120);
-      if (tcode == 0) r.trail = parseModelOutput(trail, model.structure);
-      fs::rename(fs::path(options.workDir) / "model.pml.trail", fs::path(options.workDir) / (p.name + ".trail"));
-    }
-    r.passed = r.violated == r.expectViolation;
-    results.push_back(std::move(r));
+    results.push_back(check(model, p, options));
   }
   return results;
 }

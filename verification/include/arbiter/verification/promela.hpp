@@ -105,6 +105,9 @@ struct SpinResult {
   double seconds = 0.0;          ///< wall time of pan for this property
   std::vector<ModelTick> trail;  ///< the run SPIN found, when violated
   std::string error;             ///< set when SPIN itself could not run; then passed is false
+  /// Checked in one search with the other invariants (the claim `all_invariants` held); the
+  /// figures are that search's.
+  bool checkedTogether = false;
 };
 
 struct SpinOptions {
