@@ -1,0 +1,1 @@
+arbiter_benchmark(verification_spin_bench SOURCES spin_bench.cpp LIBRARIES arbiter::verification arbiter::examples)
