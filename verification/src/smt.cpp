@@ -2,7 +2,9 @@
 // includes z3++.h.
 //
 // Linear by construction: every node and every decision of an arbitrator gets one fresh
-// constant, tied to its definition by one equation; no term is copied into another.
+// constant, tied to its definition by one equation; no term is copied into another. Choices
+// among options (active option, selection, random pick) are one-hot Booleans (all false =
+// none): integer indices were 2-5x slower to solve.
 
 #include "arbiter/verification/smt.hpp"
 
@@ -96,17 +98,24 @@ class Encoding {
         node.in.acc = boolVar("in.acc." + id);
         node.in.ok = boolVar("in.ok." + id);
       } else {
-        node.active = intVar("state.active." + id);
+        for (std::size_t k = 0; k < s[i].children.size(); ++k) {
+          node.act.push_back(boolVar("state.active." + id + "." + std::to_string(k)));
+          node.sel.push_back(boolVar("sel." + id + "." + std::to_string(k)));
+        }
         node.since = realVar("state.since." + id);
-        node.sel = intVar("sel." + id);
-        node.activeNext = intVar("next.active." + id);
         node.sinceNext = realVar("next.since." + id);
+        node.hasActive = boolVar("hasActive." + id);
+        node.selAny = boolVar("selAny." + id);
       }
       if (s[i].parent >= 0 && s[static_cast<std::size_t>(s[i].parent)].kind == arb::NodeKind::Cost) {
         node.in.cost = realVar("in.cost." + id);
         node.in.costOk = boolVar("in.costOk." + id);
       }
-      if (s[i].kind == arb::NodeKind::Random) node.in.pick = intVar("in.pick." + id);
+      if (s[i].kind == arb::NodeKind::Random) {
+        for (std::size_t k = 0; k < s[i].children.size(); ++k) {
+          node.in.pick.push_back(boolVar("in.pick." + id + "." + std::to_string(k)));
+        }
+      }
       nodes_.push_back(std::move(node));
     }
     for (std::size_t i = 0; i < n; ++i) define(i);
@@ -115,14 +124,16 @@ class Encoding {
 
   // --- inputs and state, as plain z3 constants ---
   struct Inputs {
-    std::optional<z3::expr> inv, com, acc, ok, cost, costOk, pick;
+    std::optional<z3::expr> inv, com, acc, ok, cost, costOk;
+    std::vector<z3::expr> pick;  // random arbitrators: one-hot pick
   };
   struct Node {
     std::optional<z3::expr> w, inv, com, cmt, app, acc, onNew, wNext;
-    std::optional<z3::expr> active, since, sel, activeNext, sinceNext;
+    std::optional<z3::expr> since, sinceNext, hasActive, selAny;
+    std::vector<z3::expr> act, sel, actNext;  // one-hot over the options (all false: none)
     Inputs in;
     // per option of this arbitrator (filled by define): held_k, cand_k, costed_k, eff_k (spec)
-    std::vector<z3::expr> held, cand, costed, effSpec;
+    std::vector<z3::expr> held, cand, costed, effSpec, before;
     std::optional<z3::expr> heldOk, committedSeq;
   };
 
@@ -145,7 +156,7 @@ class Encoding {
   [[nodiscard]] std::int32_t child(std::size_t i, std::size_t k) const { return s_[i].children[k]; }
   [[nodiscard]] z3::expr decided() const { return *nodes_[0].onNew; }
 
-  z3::expr intVal(std::int64_t v) { return ctx_.int_val(static_cast<int64_t>(v)); }
+  [[nodiscard]] bool isArbitrator(std::size_t i) const { return !isLeaf(i); }
 
  private:
   z3::expr boolVar(const std::string& name) {
@@ -180,6 +191,18 @@ class Encoding {
     return items.empty() ? ctx_.bool_val(true) : items.size() == 1 ? items[0] : z3::mk_and(v);
   }
 
+  /// Constraints: at most one of `b` is true (a ladder of fresh prefix variables: linear).
+  /// Returns "some b is true".
+  z3::expr atMostOne(const std::vector<z3::expr>& b, const std::string& name, std::vector<z3::expr>& into) {
+    if (b.empty()) return ctx_.bool_val(false);
+    z3::expr prefix = b[0];
+    for (std::size_t k = 1; k < b.size(); ++k) {
+      into.push_back(z3::implies(b[k], !prefix));
+      prefix = fresh(name + "." + std::to_string(k), prefix || b[k]);
+    }
+    return prefix;
+  }
+
   void define(std::size_t i) {
     const auto& info = s_[i];
     Node& n = nodes_[i];
@@ -191,7 +214,7 @@ class Encoding {
       step.push_back(*n.w == rootInControl);
     } else {
       const Node& p = nodes_[static_cast<std::size_t>(info.parent)];
-      step.push_back(*n.w == (*p.w && *p.active == intVal(info.indexInParent)));
+      step.push_back(*n.w == (*p.w && p.act[static_cast<std::size_t>(info.indexInParent)]));
     }
 
     if (isLeaf(i)) {
@@ -203,8 +226,9 @@ class Encoding {
       if (info.contracts.noThrow) contracts.push_back(*n.in.ok);            // C4
     } else {
       // G1 / Inv: an arbitrator in control has a valid active option, every other has none.
-      invariant.push_back(z3::implies(*n.w, *n.active >= 0 && *n.active < intVal(static_cast<std::int64_t>(count))));
-      invariant.push_back(z3::implies(!*n.w, *n.active == -1));
+      const z3::expr some = atMostOne(n.act, "activeLadder." + id, invariant);
+      step.push_back(*n.hasActive == some);
+      invariant.push_back(*n.w == *n.hasActive);
 
       std::vector<z3::expr> childInv;
       std::vector<z3::expr> childApp;
@@ -225,14 +249,15 @@ class Encoding {
           const auto& step_k = node(child(i, k));
           z3::expr go = *step_k.cmt;
           if (mutation_ != Mutation::SequenceNoAdvance && k + 1 < count) go = go || childInv[k + 1];
-          cases.push_back(*n.active == intVal(static_cast<std::int64_t>(k)) && go);
+          cases.push_back(n.act[k] && go);
         }
         step.push_back(*n.com == anyOf(cases));
       } else {
-        step.push_back(*n.com == (*n.active != -1 && anyOf(childApp)));
+        step.push_back(*n.com == (*n.hasActive && anyOf(childApp)));
       }
       defineSelection(i);
-      step.push_back(*n.acc == (*n.sel != -1));  // A6
+      step.push_back(*n.selAny == anyOf(n.sel));
+      step.push_back(*n.acc == *n.selAny);  // A6
     }
     // A3
     if (mutation_ == Mutation::IgnoreCommitment) {
@@ -249,29 +274,25 @@ class Encoding {
     Node& n = nodes_[i];
     const auto id = std::to_string(i);
     const std::size_t count = info.children.size();
+    const auto name = [&](const char* what, std::size_t k) { return std::string(what) + "." + id + "." + std::to_string(k); };
     if (count == 0) {
-      step.push_back(*n.sel == -1);
       n.heldOk = ctx_.bool_val(false);
       n.committedSeq = ctx_.bool_val(false);
       return;
     }
     if (info.kind == arb::NodeKind::Sequence) {
-      // Q2-Q4
-      n.committedSeq = fresh("seqCommitted." + id, *n.active != -1 && *n.com);
-      z3::expr chain = intVal(-1);
-      for (std::size_t k = count; k-- > 0;) {
-        const auto& cur = node(child(i, k));
-        const auto kk = static_cast<std::int64_t>(k);
-        z3::expr advance = intVal(-1);
-        if (k + 1 < count && mutation_ != Mutation::SequenceNoAdvance) {
-          advance = z3::ite(*node(child(i, k + 1)).acc, intVal(kk + 1), intVal(-1));
-        }
-        const z3::expr branch = z3::ite(*cur.cmt, z3::ite(*cur.acc, intVal(kk), intVal(-1)), advance);
-        chain = fresh("seqAt." + id + "." + std::to_string(k), z3::ite(*n.active == intVal(kk), branch, chain));
-      }
+      // Q2-Q4: committed, the step stays (its commitment holds) or the next one follows.
+      n.committedSeq = fresh("seqCommitted." + id, *n.hasActive && *n.com);
       const auto& first = node(child(i, 0));
-      const z3::expr entry = z3::ite(*first.inv && *first.acc, intVal(0), intVal(-1));
-      step.push_back(*n.sel == z3::ite(*n.committedSeq, chain, entry));
+      for (std::size_t k = 0; k < count; ++k) {
+        const auto& cur = node(child(i, k));
+        z3::expr committedSel = n.act[k] && *cur.cmt && *cur.acc;
+        if (k > 0 && mutation_ != Mutation::SequenceNoAdvance) {
+          committedSel = committedSel || (n.act[k - 1] && !*node(child(i, k - 1)).cmt && *cur.acc);
+        }
+        const z3::expr entry = k == 0 ? (*first.inv && *first.acc) : ctx_.bool_val(false);
+        step.push_back(n.sel[k] == z3::ite(*n.committedSeq, committedSel, entry));
+      }
       n.heldOk = ctx_.bool_val(false);
       return;
     }
@@ -285,57 +306,68 @@ class Encoding {
     for (std::size_t k = 0; k < count; ++k) {
       const auto& o = node(child(i, k));
       const auto& oi = s_[static_cast<std::size_t>(child(i, k))];
-      const z3::expr isActive = *n.active == intVal(static_cast<std::int64_t>(k));
-      z3::expr held = oi.flags.interruptable() ? ctx_.bool_val(false) : (isActive && *o.cmt);
-      if (dwell) held = held || (isActive && *dwell && *o.app);
-      n.held.push_back(fresh("held." + id + "." + std::to_string(k), held));
+      z3::expr held = oi.flags.interruptable() ? ctx_.bool_val(false) : (n.act[k] && *o.cmt);
+      if (dwell) held = held || (n.act[k] && *dwell && *o.app);
+      n.held.push_back(fresh(name("held", k), held));
       heldAccepted.push_back(n.held.back() && *o.acc);
-      n.cand.push_back(fresh("cand." + id + "." + std::to_string(k), *o.app && *o.acc));
+      n.cand.push_back(fresh(name("cand", k), *o.app && *o.acc));
     }
     n.heldOk = fresh("heldOk." + id, anyOf(heldAccepted));
 
-    z3::expr rest = intVal(-1);
+    std::vector<z3::expr> rest;  // the selection when nothing is held, one-hot
     switch (info.kind) {
-      case arb::NodeKind::Priority: {  // P1
-        for (std::size_t k = count; k-- > 0;) {
-          rest = fresh("first." + id + "." + std::to_string(k),
-                       z3::ite(n.cand[k], intVal(static_cast<std::int64_t>(k)), rest));
+      case arb::NodeKind::Priority: {  // P1: the first candidate
+        z3::expr before = ctx_.bool_val(false);
+        for (std::size_t k = 0; k < count; ++k) {
+          n.before.push_back(before);
+          rest.push_back(n.cand[k] && !before);
+          if (k + 1 < count) before = fresh(name("candBefore", k + 1), before || n.cand[k]);
         }
         break;
       }
-      case arb::NodeKind::Cost: {  // K1-K3
-        z3::expr best = intVal(-1);
+      case arb::NodeKind::Cost: {  // K1-K3: the kernel's scan, the last option taken wins
+        z3::expr anyTaken = ctx_.bool_val(false);
         z3::expr bestCost = ctx_.real_val(0);
         const z3::expr h = realOf(ctx_, info.hysteresis);
+        std::vector<z3::expr> take;
         for (std::size_t k = 0; k < count; ++k) {
           const auto& o = node(child(i, k));
-          const auto kk = static_cast<std::int64_t>(k);
-          const z3::expr isActive = *n.active == intVal(kk);
-          n.costed.push_back(fresh("costed." + id + "." + std::to_string(k), n.cand[k] && *o.in.costOk));
-          n.effSpec.push_back(fresh("eff." + id + "." + std::to_string(k), *o.in.cost - z3::ite(isActive, h, ctx_.real_val(0))));
+          n.costed.push_back(fresh(name("costed", k), n.cand[k] && *o.in.costOk));
+          n.effSpec.push_back(fresh(name("eff", k), *o.in.cost - z3::ite(n.act[k], h, ctx_.real_val(0))));
           const z3::expr eff = mutation_ == Mutation::IgnoreHysteresis ? *o.in.cost : n.effSpec.back();
-          const z3::expr take = fresh("take." + id + "." + std::to_string(k),
-                                      n.costed[k] && (best == -1 || eff < bestCost || (eff == bestCost && isActive)));
-          best = fresh("best." + id + "." + std::to_string(k), z3::ite(take, intVal(kk), best));
-          bestCost = fresh("bestCost." + id + "." + std::to_string(k), z3::ite(take, eff, bestCost));
+          take.push_back(fresh(name("take", k), n.costed[k] && (!anyTaken || eff < bestCost || (eff == bestCost && n.act[k]))));
+          anyTaken = fresh(name("anyTaken", k), anyTaken || take[k]);
+          bestCost = fresh(name("bestCost", k), z3::ite(take[k], eff, bestCost));
         }
-        rest = best;
+        z3::expr later = ctx_.bool_val(false);
+        rest.assign(count, ctx_.bool_val(false));
+        for (std::size_t k = count; k-- > 0;) {
+          rest[k] = take[k] && !later;
+          if (k > 0) later = fresh(name("takenLater", k), later || take[k]);
+        }
         break;
       }
       case arb::NodeKind::Random: {  // R2-R3: the draws end on some admissible candidate
         const z3::expr any = fresh("anyCand." + id, anyOf(n.cand));
+        (void)atMostOne(n.in.pick, "pickLadder." + id, step);
         std::vector<z3::expr> picks;
-        for (std::size_t k = 0; k < count; ++k) picks.push_back(*n.in.pick == intVal(static_cast<std::int64_t>(k)) && n.cand[k]);
+        for (std::size_t k = 0; k < count; ++k) picks.push_back(n.in.pick[k] && n.cand[k]);
         step.push_back(z3::implies(any, anyOf(picks)));
-        rest = z3::ite(any, *n.in.pick, intVal(-1));
+        for (std::size_t k = 0; k < count; ++k) rest.push_back(any && n.in.pick[k] && n.cand[k]);
         break;
       }
-      default: break;
+      default: rest.assign(count, ctx_.bool_val(false)); break;
     }
-    step.push_back(*n.sel == z3::ite(*n.heldOk, *n.active, rest));
+    for (std::size_t k = 0; k < count; ++k) step.push_back(n.sel[k] == z3::ite(*n.heldOk, n.act[k], rest[k]));
   }
 
   void defineNext() {
+    for (std::size_t i = 0; i < s_.size(); ++i) {
+      Node& n = nodes_[i];
+      for (std::size_t k = 0; k < n.sel.size(); ++k) {
+        n.actNext.push_back(fresh("next.active." + std::to_string(i) + "." + std::to_string(k), *n.onNew && n.sel[k]));
+      }
+    }
     // D1, G2
     step.push_back(*nodes_[0].onNew == (*nodes_[0].app && *nodes_[0].acc));
     step.push_back(rootInControlNext == *nodes_[0].onNew);
@@ -344,18 +376,20 @@ class Encoding {
       Node& n = nodes_[i];
       if (info.parent >= 0) {
         const Node& p = nodes_[static_cast<std::size_t>(info.parent)];
-        step.push_back(*n.onNew == (*p.onNew && *p.sel == intVal(info.indexInParent)));
-        step.push_back(*n.wNext == (*p.wNext && *p.activeNext == intVal(info.indexInParent)));
+        const auto k = static_cast<std::size_t>(info.indexInParent);
+        step.push_back(*n.onNew == (*p.onNew && p.sel[k]));
+        step.push_back(*n.wNext == (*p.wNext && p.actNext[k]));
       } else {
         step.push_back(*n.wNext == rootInControlNext);
       }
       if (isLeaf(i)) continue;
-      step.push_back(*n.activeNext == z3::ite(*n.onNew, *n.sel, intVal(-1)));
-      step.push_back(*n.sinceNext ==
-                     z3::ite(*n.onNew && !(*n.w && *n.active == *n.sel), now, *n.since));
-      const auto count = static_cast<std::int64_t>(info.children.size());
-      invariantNext.push_back(z3::implies(*n.wNext, *n.activeNext >= 0 && *n.activeNext < intVal(count)) &&
-                              z3::implies(!*n.wNext, *n.activeNext == -1));
+      std::vector<z3::expr> stays;
+      for (std::size_t k = 0; k < n.sel.size(); ++k) stays.push_back(n.act[k] && n.sel[k]);
+      step.push_back(*n.sinceNext == z3::ite(*n.onNew && !(*n.w && anyOf(stays)), now, *n.since));
+      // Inv after the tick: in control iff exactly one active option.
+      std::vector<z3::expr> pairwiseFree;
+      const z3::expr some = atMostOne(n.actNext, "nextLadder." + std::to_string(i), pairwiseFree);
+      invariantNext.push_back(allOf(pairwiseFree) && *n.wNext == some);
       invariantNextNode.push_back(static_cast<std::int32_t>(i));
     }
   }
@@ -424,11 +458,10 @@ class Encoding {
       for (std::size_t k = 0; k < s_[i].children.size(); ++k) {
         const auto c = child(i, k);
         const auto& o = node(c);
-        const auto kk = intVal(static_cast<std::int64_t>(k));
         if (s_[static_cast<std::size_t>(c)].flags.interruptable()) continue;
-        z3::expr premise = *n.active == kk && *o.cmt && *o.acc;
+        z3::expr premise = n.act[k] && *o.cmt && *o.acc;
         if (s_[i].kind == arb::NodeKind::Sequence) premise = premise && *n.committedSeq;
-        v.push_back({premise && *n.sel != kk, "'" + s_[i].name + "' does not keep its committed, accepted, non-interruptable option '" +
+        v.push_back({premise && !n.sel[k], "'" + s_[i].name + "' does not keep its committed, accepted, non-interruptable option '" +
                                                   s_[static_cast<std::size_t>(c)].name + "'", static_cast<std::int32_t>(i)});
       }
     }
@@ -443,14 +476,13 @@ class Encoding {
       const auto& n = nodes_[i];
       for (std::size_t k = 0; k < s_[i].children.size(); ++k) {
         const auto c = child(i, k);
-        const auto kk = intVal(static_cast<std::int64_t>(k));
-        v.push_back({*n.sel == kk && !*node(c).app,
+        v.push_back({n.sel[k] && !*node(c).app,
                      "'" + s_[i].name + "' selects '" + s_[static_cast<std::size_t>(c)].name + "', which is not applicable", static_cast<std::int32_t>(i)});
-        v.push_back({*n.sel == kk && !*node(c).acc,
+        v.push_back({n.sel[k] && !*node(c).acc,
                      "'" + s_[i].name + "' selects '" + s_[static_cast<std::size_t>(c)].name + "', which is not accepted", static_cast<std::int32_t>(i)});
       }
       if (s_[i].kind == arb::NodeKind::Sequence && !s_[i].children.empty()) {
-        v.push_back({!*n.committedSeq && *n.sel != -1 && (*n.sel != 0 || !*node(child(i, 0)).inv),
+        v.push_back({!*n.committedSeq && *n.selAny && !(n.sel[0] && *node(child(i, 0)).inv),
                      "the sequence '" + s_[i].name + "' is entered other than through an invocable first step (Q2)", static_cast<std::int32_t>(i)});
       }
     }
@@ -468,40 +500,42 @@ class Encoding {
         case arb::NodeKind::Priority:
           for (std::size_t k = 0; k < count; ++k) {
             std::vector<z3::expr> earlier(n.cand.begin(), n.cand.begin() + static_cast<std::ptrdiff_t>(k));
-            v.push_back({*n.sel == intVal(static_cast<std::int64_t>(k)) && !n.held[k] && anyOf(earlier),
+            v.push_back({n.sel[k] && !n.held[k] && anyOf(earlier),
                          name + " selects option " + std::to_string(k) + " although an earlier option is applicable and accepted (P1)", static_cast<std::int32_t>(i)});
           }
-          v.push_back({*n.sel == -1 && anyOf(n.cand), name + " fails although an option is applicable and accepted (P1)", static_cast<std::int32_t>(i)});
+          v.push_back({!*n.selAny && anyOf(n.cand), name + " fails although an option is applicable and accepted (P1)", static_cast<std::int32_t>(i)});
           break;
         case arb::NodeKind::Cost:
           for (std::size_t k = 0; k < count; ++k) {
-            const auto kk = static_cast<std::int64_t>(k);
             std::vector<z3::expr> better;
             for (std::size_t j = 0; j < count; ++j) {
               if (j == k) continue;
-              const auto jj = static_cast<std::int64_t>(j);
               const z3::expr beats = n.effSpec[j] < n.effSpec[k] ||
-                                     (n.effSpec[j] == n.effSpec[k] &&
-                                      (*n.active == intVal(jj) || (*n.active != intVal(kk) && ctx_.bool_val(j < k))));
+                                     (n.effSpec[j] == n.effSpec[k] && (n.act[j] || (!n.act[k] && ctx_.bool_val(j < k))));
               better.push_back(n.costed[j] && beats);
             }
-            v.push_back({*n.sel == intVal(kk) && !n.held[k] && (!n.costed[k] || anyOf(better)),
+            v.push_back({n.sel[k] && !n.held[k] && (!n.costed[k] || anyOf(better)),
                          name + " selects option " + std::to_string(k) +
                              " although it is not the cheapest costed option by K3 (hysteresis, tie rule)", static_cast<std::int32_t>(i)});
           }
-          v.push_back({*n.sel == -1 && anyOf(n.costed), name + " fails although an option is applicable, accepted and costed (K1)", static_cast<std::int32_t>(i)});
+          v.push_back({!*n.selAny && anyOf(n.costed), name + " fails although an option is applicable, accepted and costed (K1)", static_cast<std::int32_t>(i)});
           break;
         case arb::NodeKind::Random:
           for (std::size_t k = 0; k < count; ++k) {
-            v.push_back({*n.sel == intVal(static_cast<std::int64_t>(k)) && !n.held[k] && !n.cand[k],
+            v.push_back({n.sel[k] && !n.held[k] && !n.cand[k],
                          name + " draws option " + std::to_string(k) + ", which is no applicable accepted candidate (R2)", static_cast<std::int32_t>(i)});
           }
-          v.push_back({*n.sel == -1 && anyOf(n.cand), name + " fails although a candidate is applicable and accepted (R3)", static_cast<std::int32_t>(i)});
+          v.push_back({!*n.selAny && anyOf(n.cand), name + " fails although a candidate is applicable and accepted (R3)", static_cast<std::int32_t>(i)});
           break;
-        case arb::NodeKind::Sequence:
-          v.push_back({*n.w && *n.committedSeq && *n.onNew && *n.sel != *n.active && *n.sel != *n.active + 1,
+        case arb::NodeKind::Sequence: {
+          std::vector<z3::expr> ok;
+          for (std::size_t k = 0; k < count; ++k) {
+            ok.push_back(n.act[k] && (n.sel[k] || (k + 1 < count ? n.sel[k + 1] : ctx_.bool_val(false))));
+          }
+          v.push_back({*n.w && *n.committedSeq && *n.onNew && !anyOf(ok),
                        name + " stays in control, committed, but its position neither stays nor grows by one (Q3)", static_cast<std::int32_t>(i)});
           break;
+        }
         default: break;
       }
     }
@@ -517,8 +551,10 @@ class Encoding {
     f.push_back(now == realOf(ctx_, ce.time));
     for (std::size_t i = 0; i < s_.size(); ++i) {
       const auto& n = nodes_[i];
-      if (n.active) {
-        f.push_back(*n.active == intVal(ce.state.activeOption[i]));
+      if (n.since) {
+        for (std::size_t k = 0; k < n.act.size(); ++k) {
+          f.push_back(n.act[k] == ctx_.bool_val(ce.state.activeOption[i] == static_cast<std::int32_t>(k)));
+        }
         f.push_back(*n.since == realOf(ctx_, ce.state.activeSince[i]));
       }
       const auto& v = ce.inputs.nodes[i];
@@ -534,9 +570,21 @@ class Encoding {
         const double c = std::isnan(v.cost) ? 0.0 : std::isinf(v.cost) ? std::copysign(1e300, v.cost) : v.cost;
         f.push_back(*n.in.cost == realOf(ctx_, c));
       }
-      if (n.in.pick && i < ce.randomPicks.size() && ce.randomPicks[i] >= 0) f.push_back(*n.in.pick == intVal(ce.randomPicks[i]));
+      if (!n.in.pick.empty() && i < ce.randomPicks.size() && ce.randomPicks[i] >= 0) {
+        for (std::size_t k = 0; k < n.in.pick.size(); ++k) {
+          f.push_back(n.in.pick[k] == ctx_.bool_val(ce.randomPicks[i] == static_cast<std::int32_t>(k)));
+        }
+      }
     }
     return allOf(f);
+  }
+
+  /// The index of the true one of `b` in the model, -1 if none.
+  static std::int32_t oneHot(const z3::model& m, const std::vector<z3::expr>& b) {
+    for (std::size_t k = 0; k < b.size(); ++k) {
+      if (m.eval(b[k], true).is_true()) return static_cast<std::int32_t>(k);
+    }
+    return -1;
   }
 
   Counterexample extract(const z3::model& m) {
@@ -551,8 +599,8 @@ class Encoding {
     ce.time = doubleOf(m.eval(now, true));
     for (std::size_t i = 0; i < n; ++i) {
       const auto& nd = nodes_[i];
-      if (nd.active) {
-        ce.state.activeOption[i] = m.eval(*nd.active, true).get_numeral_int();
+      if (nd.since) {
+        ce.state.activeOption[i] = oneHot(m, nd.act);
         ce.state.activeSince[i] = doubleOf(m.eval(*nd.since, true));
       }
       auto& v = ce.inputs.nodes[i];
@@ -566,7 +614,7 @@ class Encoding {
         v.cost = m.eval(*nd.in.costOk, true).is_true() ? doubleOf(m.eval(*nd.in.cost, true))
                                                       : std::numeric_limits<double>::quiet_NaN();
       }
-      if (nd.in.pick) ce.randomPicks[i] = m.eval(*nd.in.pick, true).get_numeral_int();
+      if (!nd.in.pick.empty()) ce.randomPicks[i] = oneHot(m, nd.in.pick);
     }
     return ce;
   }
@@ -697,8 +745,18 @@ struct Checker {
 /// Runs one query per arbitrator (sound: the disjunction of all violations is satisfiable iff
 /// one group's is), stopping at the first violated group. Much faster than one big query.
 void runSplit(Checker& checker, CheckResult& result, const std::vector<Named>& violations) {
-  std::map<std::int32_t, std::vector<Named>> parts;
-  for (const auto& v : violations) parts[v.node].push_back(v);
+  // At most kParts queries: each one re-propagates the whole encoding, so one query per
+  // arbitrator would make large graphs quadratic.
+  constexpr std::size_t kParts = 24;
+  std::map<std::int32_t, std::vector<Named>> byNode;
+  for (const auto& v : violations) byNode[v.node].push_back(v);
+  const std::size_t perPart = (byNode.size() + kParts - 1) / kParts;
+  std::map<std::size_t, std::vector<Named>> parts;
+  std::size_t rank = 0;
+  for (auto& [node, list] : byNode) {
+    auto& part = parts[rank++ / (perPart == 0 ? 1 : perPart)];
+    part.insert(part.end(), list.begin(), list.end());
+  }
   for (const auto& [node, part] : parts) {
     checker.run(result, part);
     if (result.verdict != CheckResult::Verdict::Holds) return;
@@ -867,9 +925,9 @@ EncodedStep evaluateEncoding(const arb::GraphStructure& structure, const arb::Gr
   out.next.tick = state.tick + 1;
   for (std::size_t i = 0; i < structure.size(); ++i) {
     const auto& n = enc.nodes_[i];
-    if (n.sel) {
-      out.selected[i] = m.eval(*n.sel, true).get_numeral_int();
-      out.next.activeOption[i] = m.eval(*n.activeNext, true).get_numeral_int();
+    if (n.since) {
+      out.selected[i] = Encoding::oneHot(m, n.sel);
+      out.next.activeOption[i] = Encoding::oneHot(m, n.actNext);
       out.next.activeSince[i] = doubleOf(m.eval(*n.sinceNext, true));
     } else if (m.eval(*n.onNew, true).is_true()) {
       out.leaf = static_cast<std::int32_t>(i);
