@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <unordered_set>
 
 #include "arbiter/geometry/lanelet2.hpp"
@@ -81,7 +82,15 @@ class Lanelet2Builder {
 
   void buildPoints() {
     for (const auto& [id, node] : file_.nodes) {
-      const Point2 p = projector_.forward({node.lat, node.lon});
+      Point2 p;
+      try {
+        p = projector_.forward({node.lat, node.lon});
+      } catch (const std::exception& e) {
+        // e.g. UTM is undefined near the poles; the node is then missing for everything using it.
+        error("node", id, "cannot be projected (lat " + std::to_string(node.lat) + ", lon " +
+                              std::to_string(node.lon) + "): " + e.what());
+        continue;
+      }
       positions_.emplace(id, p);
       builder_.addPoint({id, p});
     }

@@ -92,6 +92,9 @@ void writeSvg(std::ostream& out, const LaneletMap& map, const SvgOptions& option
         << "</text>\n";
   }
   auto visible = [&](const BoundingBox& b) { return b.intersects(frame.box); };
+  // Everything outside the viewport (a zoomed drawing) is clipped, so it never covers the title.
+  out << "<clipPath id='view'><rect x='0' y='0' width='" << number(w) << "' height='" << number(h)
+      << "'/></clipPath>\n<g clip-path='url(#view)'>\n";
 
   out << "<g id='areas' stroke='#909090' stroke-width='0.1'>\n";
   for (const Area& a : map.areas()) {
@@ -151,13 +154,21 @@ void writeSvg(std::ostream& out, const LaneletMap& map, const SvgOptions& option
     }
     out << "</g>\n";
   }
+  if (!options.egoBoxes.empty()) {
+    out << "<g id='ego' fill='#20b040' fill-opacity='0.9' stroke='#004010' stroke-width='0.15'>\n";
+    for (const OrientedBox& b : options.egoBoxes) {
+      const auto c = b.corners();
+      out << "<polygon points='" << frame.points({c.begin(), c.end()}) << "'/>\n";
+    }
+    out << "</g>\n";
+  }
   for (std::size_t i = 0; i < options.markers.size(); ++i) {
     const Point2& p = options.markers[i];
     out << "<circle cx='" << number(p.x - frame.box.min.x) << "' cy='" << number(frame.box.max.y - p.y)
         << "' r='" << number(6.0 / scale) << "' fill='" << (i == 0 ? "#20a020" : "#d02020")
         << "' stroke='#000' stroke-width='" << number(1.0 / scale) << "'/>\n";
   }
-  out << "</svg>\n";
+  out << "</g>\n</svg>\n";
 }
 
 }  // namespace arbiter::geometry

@@ -299,6 +299,7 @@ INSTANTIATE_TEST_SUITE_P(
         BrokenCase{"duplicate_id.osm", "node", 1, "duplicate id"},
         BrokenCase{"open_area.osm", "area", 200, "ring is not closed"},
         BrokenCase{"huge_id.osm", "node", std::nullopt, "not a 64-bit integer"},
+        BrokenCase{"polar_node.osm", "node", 2, "cannot be projected"},
         BrokenCase{"wrong_root.xml", "", std::nullopt, "neither <osm>"},
         BrokenCase{"cr_unknown_successor.xml", "lanelet", 1, "unknown lanelet 9"},
         BrokenCase{"cr_short_bound.xml", "lanelet", 1, "too short"},

@@ -314,6 +314,11 @@ int runMap(arbiter::tools::Args args) {
       const geo::PredictedObject p = geo::toPredictedObject(obstacle, loaded->scenario->timeStep);
       svg.boxes.push_back({p.prediction.front().pose.position, p.prediction.front().pose.yaw, p.length, p.width});
     }
+    // Planning problems carry no ego shape: draw a typical car at the initial state.
+    const geo::VehicleShape car;
+    for (const auto& problem : loaded->scenario->planningProblems) {
+      svg.egoBoxes.push_back({problem.initial.position, problem.initial.orientation, car.length, car.width});
+    }
   }
   std::ofstream out(*o.output);
   if (!out) {

@@ -20,7 +20,8 @@ struct SvgOptions {
   std::string title;
   const Route* route = nullptr;
   std::vector<const Corridor*> corridors;
-  std::vector<OrientedBox> boxes;    ///< e.g. obstacles at their initial state
+  std::vector<OrientedBox> boxes;     ///< e.g. obstacles at their initial state (red)
+  std::vector<OrientedBox> egoBoxes;  ///< e.g. the ego of a planning problem (green)
   std::vector<Point2> markers;       ///< e.g. route start and goal
   std::optional<BoundingBox> viewport;  ///< part of the map to draw; all of it by default
 };
