@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <tuple>
 #include <unordered_map>
 
@@ -50,10 +51,29 @@ struct Candidate {
 
 }  // namespace
 
+struct AreaEntry {
+  const Area* area = nullptr;
+  std::vector<Polygon> outer;
+  std::vector<Polygon> inner;
+  BoundingBox box;
+};
+
+Polygon ringPolygon(const Polyline& ring) {
+  std::vector<Point2> pts = removeConsecutiveDuplicates(ring.points());
+  while (pts.size() > 1 && distance(pts.front(), pts.back()) <= 1e-6) pts.pop_back();
+  Polygon polygon;
+  for (const Point2& p : pts) polygon.push_back(toCgal(p));
+  return polygon;
+}
+
+/// Distance from p to the ring's outline.
+double ringDistance(const Polyline& ring, Point2 p) { return ring.project(p).distance; }
+
 struct LaneletLocator::Impl {
   const LaneletMap* map = nullptr;
   LocatorOptions options;
   std::vector<Entry> entries;
+  std::vector<AreaEntry> areas;  // few (tens): scanned by bounding box, no grid needed
   std::unordered_map<Id, std::size_t> byId;
   std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;
 
@@ -145,6 +165,49 @@ LaneletLocator::LaneletLocator(const LaneletMap& map, LocatorOptions options)
     }
     impl_->entries.push_back(std::move(e));
   }
+  for (const Area& area : map.areas()) {
+    AreaEntry a;
+    a.area = &area;
+    for (const Polyline& ring : area.outer) {
+      a.outer.push_back(ringPolygon(ring));
+      a.box.extend(ring.bounds());
+    }
+    for (const Polyline& ring : area.inner) a.inner.push_back(ringPolygon(ring));
+    impl_->areas.push_back(std::move(a));
+  }
+}
+
+std::vector<Id> LaneletLocator::areasContaining(Point2 p) const {
+  std::vector<Id> ids;
+  for (const AreaEntry& a : impl_->areas) {
+    if (!a.box.contains(p)) continue;
+    auto in = [&](const Polygon& poly) {
+      return poly.size() >= 3 && poly.bounded_side(toCgal(p)) != CGAL::ON_UNBOUNDED_SIDE;
+    };
+    const bool inOuter = std::any_of(a.outer.begin(), a.outer.end(), in);
+    const bool inHole = std::any_of(a.inner.begin(), a.inner.end(), [&](const Polygon& poly) {
+      return poly.size() >= 3 && poly.bounded_side(toCgal(p)) == CGAL::ON_BOUNDED_SIDE;
+    });
+    if (inOuter && !inHole) ids.push_back(a.area->id);
+  }
+  return ids;
+}
+
+std::optional<std::pair<Id, double>> LaneletLocator::nearestArea(Point2 p, const std::string& subtype,
+                                                                 double maxDistance) const {
+  const std::vector<Id> inside = areasContaining(p);
+  std::optional<std::pair<Id, double>> best;
+  for (const AreaEntry& a : impl_->areas) {
+    if (a.area->subtype != subtype || !a.box.inflated(maxDistance).contains(p)) continue;
+    double d = 0.0;
+    if (std::find(inside.begin(), inside.end(), a.area->id) == inside.end()) {
+      d = std::numeric_limits<double>::infinity();
+      for (const Polyline& ring : a.area->outer) d = std::min(d, ringDistance(ring, p));
+      for (const Polyline& ring : a.area->inner) d = std::min(d, ringDistance(ring, p));
+    }
+    if (d <= maxDistance && (!best || d < best->second)) best = std::pair{a.area->id, d};
+  }
+  return best;
 }
 
 LaneletLocator::~LaneletLocator() = default;

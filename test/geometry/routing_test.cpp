@@ -230,6 +230,43 @@ TEST(geometry_ExampleMap, RouteAndCorridorsOfLanelet2sTutorial) {
   }
 }
 
+TEST_F(geometry_TwoLanes, FindsTheParkingArea) {
+  // The parking area spans x 10..40, y -15..-5 (before the UTM tilt of the handmade map).
+  const Id parking = map_.areas().front().id;
+  EXPECT_EQ(locator_.areasContaining({25.0, -10.0}), std::vector<Id>{parking});
+  const auto inside = locator_.nearestArea({25.0, -10.0}, "parking", 20.0);
+  ASSERT_TRUE(inside);
+  EXPECT_EQ(inside->first, parking);
+  EXPECT_DOUBLE_EQ(inside->second, 0.0);
+  const auto outside = locator_.nearestArea({25.0, -20.0}, "parking", 20.0);
+  ASSERT_TRUE(outside);
+  EXPECT_NEAR(outside->second, 5.0, 0.3);
+  EXPECT_FALSE(locator_.nearestArea({25.0, -20.0}, "parking", 3.0));
+  EXPECT_FALSE(locator_.nearestArea({25.0, -10.0}, "keepout", 20.0));
+  EXPECT_TRUE(locator_.areasContaining({25.0, 1.75}).empty());
+}
+
+TEST(geometry_ExampleMap, FindsParkingAreas) {
+  const auto path = test::sharedData("lanelet2/mapping_example.osm");
+  ARBITER_REQUIRE_DATA(path);
+  const LaneletMap map = loadLanelet2(path, UtmProjector()).map;
+  const LaneletLocator locator(map);
+  std::size_t parking = 0;
+  for (const Area& a : map.areas()) {
+    if (a.subtype != "parking") continue;
+    ++parking;
+    // From a vertex of its outline, a parking area is at distance 0 and contains the point.
+    const Point2 corner = a.outer.front().front();
+    const auto near = locator.nearestArea(corner, "parking", 20.0);
+    ASSERT_TRUE(near) << "area " << a.id;
+    EXPECT_NEAR(near->second, 0.0, 1e-9) << "area " << a.id;
+    const auto ids = locator.areasContaining(corner);
+    EXPECT_NE(std::find(ids.begin(), ids.end(), a.id), ids.end()) << "area " << a.id;
+  }
+  EXPECT_EQ(parking, 19u);
+  EXPECT_FALSE(locator.nearestArea({0.0, 0.0}, "parking", 20.0));
+}
+
 TEST(geometry_CommonRoadRouting, PlanningProblemsRouteToTheirGoals) {
   for (const char* file : {"USA_US101-3_3_T-1.xml", "USA_Peach-4_8_T-1.xml"}) {
     const auto path = test::sharedData(std::string("commonroad/") + file);

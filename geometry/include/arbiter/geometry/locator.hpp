@@ -4,10 +4,12 @@
 // bounding boxes is the spatial index. Answers: which lanelets contain a point, whether a
 // whole footprint (oriented box) lies inside a lanelet or a sequence of lanelets, and which
 // directed lanelet the ego is on given its pose (heading-aligned, route lanelets preferred).
+// Areas (parking lots, keep-out zones) are indexed as well.
 
 #include <memory>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "arbiter/geometry/map.hpp"
@@ -48,6 +50,13 @@ class LaneletLocator {
   std::vector<LaneletRef> candidates(const Pose2& pose, double maxHeadingError = 1.0) const;
   /// Drivable lanelet nearest to p (for points slightly off the map), with its distance.
   std::optional<std::pair<LaneletRef, double>> nearest(Point2 p, double maxDistance = 10.0) const;
+
+  /// Areas (outer rings minus inner rings) containing p, e.g. the parking lot the ego is in.
+  std::vector<Id> areasContaining(Point2 p) const;
+  /// Nearest area of the subtype ("parking", "keepout"...) within maxDistance of p, with its
+  /// distance (0 inside): ParkNearGoal's "parking lot closer than r_max_parking".
+  std::optional<std::pair<Id, double>> nearestArea(Point2 p, const std::string& subtype,
+                                                   double maxDistance) const;
 
   /// Polygon validity after removing duplicate points: false if it self-intersects.
   bool isSimple(Id lanelet) const;
