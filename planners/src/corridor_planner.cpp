@@ -105,6 +105,9 @@ struct CorridorPlanner::Impl {
     auto opts = app->Options();
     opts->SetStringValue("linear_solver", "mumps");  // the only one in Debian's build
     opts->SetIntegerValue("mumps_pivot_order", 6);   // QAMD: ~12 % faster here than auto
+    // MUMPS allocates its workspace anew for every factorization; the default 1000 % extra
+    // space costs page faults (25-30 % of a solve here). Ipopt enlarges it when MUMPS asks.
+    opts->SetIntegerValue("mumps_mem_percent", 20);
     opts->SetStringValue("hessian_approximation", "exact");
     opts->SetStringValue("sb", "yes");
     opts->SetIntegerValue("print_level", options.print_level);
