@@ -787,6 +787,13 @@ std::optional<std::vector<arb::AbstractInputs>> kernelInputsFor(const std::vecto
     for (std::size_t i = 0; i < n; ++i) {
       if (!std::isnan(row.nodes[i].cost)) row.nodes[i].cost = y[i];
     }
+    // An arbitrator's entry carries the cost of the behavior it yielded, for replays whose
+    // estimators read each option's own entry (verification/replay.hpp): the same comparisons.
+    for (std::size_t i = 0; i < n; ++i) {
+      if (s[i].kind == arb::NodeKind::Behavior) continue;
+      const auto leaf = yielded(static_cast<std::int32_t>(i));
+      if (leaf >= 0) row.nodes[i].cost = row.nodes[static_cast<std::size_t>(leaf)].cost;
+    }
     rows.push_back(std::move(row));
   }
   return rows;

@@ -198,4 +198,24 @@ SpinVerification verifyWithSpin(const arb::GraphStructure& structure, bool compo
   return out;
 }
 
+ReplayFile replayOfTrail(const PromelaModel& model, const SpinResult& result) {
+  if (result.trail.empty()) throw std::runtime_error("replay: SPIN gave no trail for " + result.property);
+  std::size_t first = 0;
+  for (std::size_t k = 0; k + 1 < result.trail.size(); ++k) {
+    if (result.trail[k].contextDropped) first = k + 1;
+  }
+  const std::vector<ModelTick> ticks(result.trail.begin() + static_cast<std::ptrdiff_t>(first), result.trail.end());
+  const auto rows = kernelInputsFor(ticks, model.structure);
+  if (!rows) throw std::runtime_error("replay: no real costs realize the cost choices of this trail");
+  ReplayFile replay;
+  replay.structure = model.structure;
+  replay.state = initialState(model.structure);
+  replay.state.rootInControl = ticks.front().before.rootInControl;
+  replay.state.activeOption = ticks.front().before.activeOption;
+  for (std::size_t k = 0; k < rows->size(); ++k) replay.ticks.push_back({static_cast<double>(k), (*rows)[k]});
+  replay.invariant = result.invariant;
+  replay.description = "SPIN trail of " + result.property + (first > 0 ? " (from the context's last drop on)" : "");
+  return replay;
+}
+
 }  // namespace arbiter::verification

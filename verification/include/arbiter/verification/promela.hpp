@@ -17,6 +17,7 @@
 #include "arbiter/arbitration/abstract.hpp"
 #include "arbiter/arbitration/state.hpp"
 #include "arbiter/arbitration/trace.hpp"
+#include "arbiter/verification/format.hpp"
 
 namespace arbiter::verification {
 
@@ -153,6 +154,12 @@ struct SpinVerification {
 /// behaviors; docs/verification.md gives the argument) or as one model of the whole graph.
 SpinVerification verifyWithSpin(const arbitration::GraphStructure& structure, bool compositional,
                                 const SpinOptions& options);
+
+/// A replay file (verification/format.hpp) of a SPIN trail for `arbiter replay`: the model's
+/// structure (for a compositional model, the isolated arbitrator), the state and inputs of the
+/// trail's ticks after the context's last drop. Throws std::runtime_error when the trail is
+/// empty or its cost choices cannot be realized.
+ReplayFile replayOfTrail(const PromelaModel& model, const SpinResult& result);
 
 /// The default: compositional for graphs with more than this many behaviors.
 inline constexpr std::size_t kMonolithicBehaviorLimit = 8;
