@@ -48,7 +48,14 @@ struct Example {
         }
       }
     }
-    return *best;
+    if (best) return *best;
+    // No route with a lane change: any route will do.
+    for (const auto& a : all) {
+      for (const auto& b : all) {
+        if (auto r = graph.route(a.ref, b.ref); r && r->path().size() > 1) return *r;
+      }
+    }
+    return *graph.route(all.front().ref, all.front().ref);
   }
 };
 
