@@ -43,7 +43,7 @@ PlanResult planAndCheck(CorridorPlanner& planner, const CorridorProblem& problem
   return result;
 }
 
-TEST(CorridorPlanner, StraightRoadDrivesAtTheSpeedLimit) {
+TEST(planners_CorridorPlanner, StraightRoadDrivesAtTheSpeedLimit) {
   RoadScenarioOptions o;
   o.lead_in = 400.0;  // the corridor's end is a stop: keep it far beyond the horizon
   o.ego_speed = 10.0;
@@ -60,7 +60,7 @@ TEST(CorridorPlanner, StraightRoadDrivesAtTheSpeedLimit) {
   }
 }
 
-TEST(CorridorPlanner, StraightRoadAtTheSpeedLimitKeepsIt) {
+TEST(planners_CorridorPlanner, StraightRoadAtTheSpeedLimitKeepsIt) {
   RoadScenarioOptions o;
   o.lead_in = 400.0;
   o.ego_speed = o.speed_limit;
@@ -74,7 +74,7 @@ TEST(CorridorPlanner, StraightRoadAtTheSpeedLimitKeepsIt) {
   }
 }
 
-TEST(CorridorPlanner, CurveLimitsTheSpeedByLateralAcceleration) {
+TEST(planners_CorridorPlanner, CurveLimitsTheSpeedByLateralAcceleration) {
   RoadScenarioOptions o;
   o.radius = 40.0;
   o.lead_in = 30.0;
@@ -114,7 +114,7 @@ void runClosedLoop(CorridorPlanner& planner, CorridorProblem& problem, int ticks
   }
 }
 
-TEST(CorridorPlanner, FollowsASlowerLeaderAtTheTimeGap) {
+TEST(planners_CorridorPlanner, FollowsASlowerLeaderAtTheTimeGap) {
   RoadScenarioOptions o;
   o.lead_in = 600.0;
   o.ego_speed = 50.0 / 3.6;
@@ -135,7 +135,7 @@ TEST(CorridorPlanner, FollowsASlowerLeaderAtTheTimeGap) {
   EXPECT_NEAR(gap, opt.standstill_distance + opt.time_gap * o.leader_speed, 1.5);
 }
 
-TEST(CorridorPlanner, StopsAtAStopObject) {
+TEST(planners_CorridorPlanner, StopsAtAStopObject) {
   RoadScenarioOptions o;
   o.ego_speed = 10.0;
   o.stop_at = 30.0;
@@ -150,7 +150,7 @@ TEST(CorridorPlanner, StopsAtAStopObject) {
   EXPECT_GT(front, stopX - planner.options().stop_margin - 1.0);  // and does stop near it
 }
 
-TEST(CorridorPlanner, StopBeyondTheHorizonStaysReachable) {
+TEST(planners_CorridorPlanner, StopBeyondTheHorizonStaysReachable) {
   RoadScenarioOptions o;
   o.ego_speed = 50.0 / 3.6;
   o.stop_at = 90.0;  // not reachable within 5 s at a comfortable deceleration
@@ -166,7 +166,7 @@ TEST(CorridorPlanner, StopBeyondTheHorizonStaysReachable) {
   EXPECT_LE(last.speed * last.speed, 2.0 * planner.options().stop_deceleration * room + 1e-3);
 }
 
-TEST(CorridorPlanner, TooNarrowCorridorIsReportedInfeasible) {
+TEST(planners_CorridorPlanner, TooNarrowCorridorIsReportedInfeasible) {
   RoadScenarioOptions o;
   o.corridor_width = 1.7;  // the vehicle is 1.9 m wide
   const auto scenario = makeRoadScenario(o);
@@ -180,7 +180,7 @@ TEST(CorridorPlanner, TooNarrowCorridorIsReportedInfeasible) {
   EXPECT_FALSE(result.message.empty());
 }
 
-TEST(CorridorPlanner, OffsetStartReturnsToTheReferenceLine) {
+TEST(planners_CorridorPlanner, OffsetStartReturnsToTheReferenceLine) {
   RoadScenarioOptions o;
   o.ego_offset = 0.6;
   o.corridor_all_lanes = true;
@@ -191,7 +191,7 @@ TEST(CorridorPlanner, OffsetStartReturnsToTheReferenceLine) {
   EXPECT_LT(std::abs(result.trajectory->points.back().position.y()), 0.2);
 }
 
-TEST(CorridorPlanner, MalformedInputIsAFailureValue) {
+TEST(planners_CorridorPlanner, MalformedInputIsAFailureValue) {
   CorridorProblem problem;
   problem.reference = {{0, 0}, {1, 0}};
   CorridorPlanner planner;
@@ -201,7 +201,7 @@ TEST(CorridorPlanner, MalformedInputIsAFailureValue) {
   EXPECT_FALSE(result.message.empty());
 }
 
-TEST(CorridorPlanner, WarmStartNeedsFewerIterationsAndAgrees) {
+TEST(planners_CorridorPlanner, WarmStartNeedsFewerIterationsAndAgrees) {
   auto scenario = makeRoadScenario(curvedTwoLaneWithLeader());
   CorridorPlanner planner;
   const PlanResult first = planAndCheck(planner, scenario.problem);
@@ -226,7 +226,7 @@ TEST(CorridorPlanner, WarmStartNeedsFewerIterationsAndAgrees) {
 
 // Ipopt's derivative checker (first and second order) at the heuristic start of a problem
 // where every term is active: curve, leader, lateral offset, lateral motion.
-TEST(CorridorPlanner, ExactDerivativesPassIpoptsDerivativeChecker) {
+TEST(planners_CorridorPlanner, ExactDerivativesPassIpoptsDerivativeChecker) {
   RoadScenarioOptions o = curvedTwoLaneWithLeader();
   o.ego_offset = 0.4;
   o.corridor_all_lanes = true;

@@ -27,7 +27,7 @@ const EvasiveCandidate& find(const std::vector<EvasiveCandidate>& all, double of
   throw std::runtime_error("no such candidate");
 }
 
-TEST(EvadeObject, SwervesAroundAStandingObstacleIntoTheFreeLane) {
+TEST(planners_EvadeObject, SwervesAroundAStandingObstacleIntoTheFreeLane) {
   RoadScenarioOptions o;
   o.ego_speed = 15.0;
   const auto road = makeRoadScenario(o);
@@ -69,7 +69,7 @@ TEST(EvadeObject, SwervesAroundAStandingObstacleIntoTheFreeLane) {
   EXPECT_GE(std::abs(all[*best].lateral_offset), 2.5);
 }
 
-TEST(EvadeObject, TrafficInTheLeftLaneBlocksTheLeftCandidates) {
+TEST(planners_EvadeObject, TrafficInTheLeftLaneBlocksTheLeftCandidates) {
   RoadScenarioOptions o;
   o.ego_speed = 15.0;
   const auto road = makeRoadScenario(o);
@@ -94,7 +94,7 @@ TEST(EvadeObject, TrafficInTheLeftLaneBlocksTheLeftCandidates) {
   EXPECT_LT(all[*best].lateral_offset, 0.0);  // to the right
 }
 
-TEST(EvadeObject, NoEscapeMeansNoBestCandidate) {
+TEST(planners_EvadeObject, NoEscapeMeansNoBestCandidate) {
   RoadScenarioOptions o;
   o.ego_speed = 20.0;
   const auto road = makeRoadScenario(o);

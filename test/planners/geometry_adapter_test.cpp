@@ -16,7 +16,7 @@ geometry::Polyline toPolyline(const std::vector<Eigen::Vector2d>& points) {
   return geometry::Polyline(std::move(out));
 }
 
-TEST(GeometryAdapter, GeometryCorridorAndLeaderPlanAndPassTheChecker) {
+TEST(planners_GeometryAdapter, GeometryCorridorAndLeaderPlanAndPassTheChecker) {
   const auto scenario = makeRoadScenario(curvedTwoLaneWithLeader());
   const auto& own = scenario.problem;
   geometry::Corridor corridor;

@@ -39,7 +39,7 @@ void expectWellFormed(const Trajectory& t, double step) {
   EXPECT_GE(t.points.back().time - t.points.front().time, 5.0 - 1e-9);
 }
 
-TEST(SafeStop, StopsAlongTheLaneWithinDecelerationAndJerkBounds) {
+TEST(planners_SafeStop, StopsAlongTheLaneWithinDecelerationAndJerkBounds) {
   const auto road = curvedRoad(15.0, 0.3);
   StopProfileOptions o;
   const Trajectory t = safeStop(road.problem.ego, road.problem.reference, o);
@@ -62,7 +62,7 @@ TEST(SafeStop, StopsAlongTheLaneWithinDecelerationAndJerkBounds) {
   }
 }
 
-TEST(EmergencyStop, BrakesHarderAndShorterThanSafeStop) {
+TEST(planners_EmergencyStop, BrakesHarderAndShorterThanSafeStop) {
   const auto road = curvedRoad(15.0);
   VehicleParameters vehicle;
   const Trajectory e = emergencyStop(road.problem.ego, road.problem.reference, vehicle);
@@ -81,7 +81,7 @@ TEST(EmergencyStop, BrakesHarderAndShorterThanSafeStop) {
   EXPECT_LT(stoppingDistance(e), 15.0 * 15.0 / (2.0 * vehicle.emergency_deceleration) + 15.0 * 0.3);
 }
 
-TEST(StopProfiles, NeverFailToProduceATrajectory) {
+TEST(planners_StopProfiles, NeverFailToProduceATrajectory) {
   EgoState ego;
   ego.speed = std::numeric_limits<double>::quiet_NaN();
   ego.heading = 0.3;

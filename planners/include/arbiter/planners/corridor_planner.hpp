@@ -36,7 +36,8 @@ struct PlannerOptions {
   double weight_terminal_lateral = 2.0;  ///< lateral speed and acceleration at the end
   double weight_gap_slack = 20.0;  ///< time gap shortfall (soft part of the leader distance)
 
-  double tolerance = 1e-4;      ///< Ipopt `tol` and `constr_viol_tol`
+  double tolerance = 3e-3;      ///< Ipopt `tol` and `compl_inf_tol` (optimality)
+  double constraint_tolerance = 1e-4;  ///< Ipopt `constr_viol_tol` (feasibility)
   int max_iterations = 300;
   double max_cpu_time = 1.0;    ///< s
   bool warm_start = true;       ///< reuse the previous solution (and multipliers)
