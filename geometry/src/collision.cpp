@@ -24,28 +24,23 @@ fcl::Transform3d transform(const Pose2& pose) {
   return tf;
 }
 
-/// Minimum translation that separates two overlapping boxes (separating axis theorem, 2-D).
-double penetrationDepth(const OrientedBox& a, const OrientedBox& b) {
-  double depth = std::numeric_limits<double>::infinity();
-  const auto ca = a.corners();
-  const auto cb = b.corners();
-  for (const double yaw : {a.yaw, a.yaw + 0.5 * std::numbers::pi, b.yaw, b.yaw + 0.5 * std::numbers::pi}) {
-    const Point2 axis{std::cos(yaw), std::sin(yaw)};
-    double minA = std::numeric_limits<double>::infinity();
-    double maxA = -minA;
-    double minB = minA;
-    double maxB = -minA;
-    for (const Point2& p : ca) {
-      minA = std::min(minA, dot(p, axis));
-      maxA = std::max(maxA, dot(p, axis));
-    }
-    for (const Point2& p : cb) {
-      minB = std::min(minB, dot(p, axis));
-      maxB = std::max(maxB, dot(p, axis));
-    }
-    depth = std::min(depth, std::min(maxA, maxB) - std::max(minA, minB));
+/// Largest gap between the boxes' projections over the four box axes (separating axis
+/// theorem): > 0 means apart and is a lower bound of their distance (exact when the boxes are
+/// parallel side by side), <= 0 means overlapping by the 2-D penetration depth -separation.
+double separation(const Pose2& a, double lengthA, double widthA, const Pose2& b, double lengthB,
+                  double widthB) {
+  const Point2 ua{std::cos(a.yaw), std::sin(a.yaw)};
+  const Point2 ub{std::cos(b.yaw), std::sin(b.yaw)};
+  const Point2 va{-ua.y, ua.x};
+  const Point2 vb{-ub.y, ub.x};
+  const Point2 d = b.position - a.position;
+  double best = -std::numeric_limits<double>::infinity();
+  for (const Point2& axis : {ua, va, ub, vb}) {
+    const double ra = 0.5 * lengthA * std::abs(dot(ua, axis)) + 0.5 * widthA * std::abs(dot(va, axis));
+    const double rb = 0.5 * lengthB * std::abs(dot(ub, axis)) + 0.5 * widthB * std::abs(dot(vb, axis));
+    best = std::max(best, std::abs(dot(d, axis)) - ra - rb);
   }
-  return std::max(0.0, depth);
+  return best;
 }
 
 BoundingBox predictionBounds(const PredictedObject& o) {
@@ -183,7 +178,11 @@ CollisionReport CollisionChecker::check(const VehicleShape& ego,
       const double centres = distance(e.pose.position, s->pose.position);
       upperBound = std::min(upperBound, centres);
       const double lowerBound = centres - egoRadius - 0.5 * std::hypot(o.length, o.width);
-      if (lowerBound <= 0.0 && !report.collision) {
+      // Cheap exact 2-D test first; FCL confirms the overlap (and stays the narrow phase).
+      const double gap = lowerBound <= 0.0 && !report.collision
+                             ? separation(e.pose, ego.length, ego.width, s->pose, o.length, o.width)
+                             : 1.0;
+      if (gap <= 0.0) {
         if (!egoTfReady) {
           egoTf = transform(e.pose);
           egoTfReady = true;
@@ -195,9 +194,7 @@ CollisionReport CollisionChecker::check(const VehicleShape& ego,
           report.collision = true;
           report.firstCollisionTime = e.t;
           report.firstCollisionObject = o.id;
-          report.penetrationDepth =
-              penetrationDepth({e.pose.position, e.pose.yaw, ego.length, ego.width},
-                               {s->pose.position, s->pose.yaw, o.length, o.width});
+          report.penetrationDepth = -gap;
         }
       }
       if (options_.computeDistance && lowerBound < upperBound) {
@@ -220,6 +217,12 @@ CollisionReport CollisionChecker::check(const VehicleShape& ego,
   const fcl::DistanceRequestd distanceRequest;
   for (const Pair& c : candidates) {
     if (c.lowerBound >= report.minDistance) break;
+    // The axis gap is a tighter lower bound than the circles': skip pairs it rules out.
+    const PredictedObject& o = objects[c.object];
+    if (separation(egoTrajectory[c.sample].pose, ego.length, ego.width, c.pose, o.length, o.width) >=
+        report.minDistance) {
+      continue;
+    }
     fcl::DistanceResultd result;
     ++report.narrowPhaseChecks;
     const double d = fcl::distance(&egoBox, transform(egoTrajectory[c.sample].pose), &boxes[c.object],

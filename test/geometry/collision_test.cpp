@@ -56,7 +56,8 @@ TEST(geometry_Collision, MinimumDistanceWhenPassing) {
   EXPECT_FALSE(r.collision);
   EXPECT_NEAR(r.minDistance, 3.5 - 0.95 - 1.0, 1e-6);
   EXPECT_EQ(r.minDistanceObject, 3);
-  EXPECT_NEAR(*r.minDistanceTime, 3.0, 0.051);
+  // The boxes are alongside (and the distance minimal) while |20 t - 60| <= 4.4: t in 2.78..3.22.
+  EXPECT_NEAR(*r.minDistanceTime, 3.0, 0.22 + 1e-9);
 }
 
 TEST(geometry_Collision, TimeAlignmentIgnoresWhereObjectsWereAtOtherTimes) {
