@@ -150,6 +150,17 @@ class Encoding {
   std::vector<z3::expr> invariantNext;
   std::vector<std::int32_t> invariantNextNode;  // the arbitrator of each invariantNext entry
   std::vector<z3::func_decl> declared_;
+  // Who each assertion belongs to, for local (sliced) queries: the node it defines, and
+  // whether it is a link (G1 wasActive, A3 committed/applicable, G2 new path and next
+  // state: it reads the parent) or part of the node's body (what it computes from its
+  // options' summaries).
+  struct Tag {
+    std::int32_t owner = -1;
+    bool link = false;
+  };
+  std::vector<Tag> stepTag, invariantTag, contractTag;
+  std::int32_t owner_ = -1;
+  bool link_ = false;
 
   [[nodiscard]] bool isLeaf(std::size_t i) const { return s_[i].kind == arb::NodeKind::Behavior; }
   [[nodiscard]] const Node& node(std::int32_t i) const { return nodes_[static_cast<std::size_t>(i)]; }
@@ -177,7 +188,7 @@ class Encoding {
   // A fresh constant equal to `value` (one equation per definition keeps the encoding linear).
   z3::expr fresh(const std::string& name, const z3::expr& value) {
     z3::expr c = value.is_bool() ? boolVar(name) : value.is_int() ? intVar(name) : realVar(name);
-    step.push_back(c == value);
+    addStep(c == value);
     return c;
   }
   z3::expr anyOf(const std::vector<z3::expr>& items) {
@@ -189,6 +200,19 @@ class Encoding {
     z3::expr_vector v(ctx_);
     for (const auto& e : items) v.push_back(e);
     return items.empty() ? ctx_.bool_val(true) : items.size() == 1 ? items[0] : z3::mk_and(v);
+  }
+
+  void addStep(const z3::expr& e) {
+    step.push_back(e);
+    stepTag.push_back({owner_, link_});
+  }
+  void addInv(const z3::expr& e) {
+    invariant.push_back(e);
+    invariantTag.push_back({owner_, false});
+  }
+  void addContract(const z3::expr& e) {
+    contracts.push_back(e);
+    contractTag.push_back({owner_, false});
   }
 
   /// Constraints: at most one of `b` is true (a ladder of fresh prefix variables: linear).
@@ -209,26 +233,31 @@ class Encoding {
     const auto id = std::to_string(i);
     const std::size_t count = info.children.size();
 
+    owner_ = static_cast<std::int32_t>(i);
+    link_ = true;
     // G1: in control before the tick.
     if (info.parent < 0) {
-      step.push_back(*n.w == rootInControl);
+      addStep(*n.w == rootInControl);
     } else {
       const Node& p = nodes_[static_cast<std::size_t>(info.parent)];
-      step.push_back(*n.w == (*p.w && p.act[static_cast<std::size_t>(info.indexInParent)]));
+      addStep(*n.w == (*p.w && p.act[static_cast<std::size_t>(info.indexInParent)]));
     }
+    link_ = false;
 
     if (isLeaf(i)) {
-      step.push_back(*n.inv == *n.in.inv);
-      step.push_back(*n.com == *n.in.com);
-      step.push_back(*n.acc == (info.contracts.trusted ? *n.in.ok : (*n.in.ok && *n.in.acc)));  // V1, V2
-      if (info.contracts.alwaysInvocable) contracts.push_back(*n.in.inv);   // C1
-      if (info.contracts.neverCommits) contracts.push_back(!*n.in.com);     // C2
-      if (info.contracts.noThrow) contracts.push_back(*n.in.ok);            // C4
+      addStep(*n.inv == *n.in.inv);
+      addStep(*n.com == *n.in.com);
+      addStep(*n.acc == (info.contracts.trusted ? *n.in.ok : (*n.in.ok && *n.in.acc)));  // V1, V2
+      if (info.contracts.alwaysInvocable) addContract(*n.in.inv);   // C1
+      if (info.contracts.neverCommits) addContract(!*n.in.com);     // C2
+      if (info.contracts.noThrow) addContract(*n.in.ok);            // C4
     } else {
       // G1 / Inv: an arbitrator in control has a valid active option, every other has none.
-      const z3::expr some = atMostOne(n.act, "activeLadder." + id, invariant);
-      step.push_back(*n.hasActive == some);
-      invariant.push_back(*n.w == *n.hasActive);
+      std::vector<z3::expr> amo;
+      const z3::expr some = atMostOne(n.act, "activeLadder." + id, amo);
+      for (const auto& e : amo) addInv(e);
+      addStep(*n.hasActive == some);
+      addInv(*n.w == *n.hasActive);
 
       std::vector<z3::expr> childInv;
       std::vector<z3::expr> childApp;
@@ -238,9 +267,9 @@ class Encoding {
       }
       // A1
       if (info.kind == arb::NodeKind::Sequence) {
-        step.push_back(*n.inv == (count > 0 ? childInv[0] : ctx_.bool_val(false)));
+        addStep(*n.inv == (count > 0 ? childInv[0] : ctx_.bool_val(false)));
       } else {
-        step.push_back(*n.inv == anyOf(childInv));
+        addStep(*n.inv == anyOf(childInv));
       }
       // A2 / Q1
       if (info.kind == arb::NodeKind::Sequence) {
@@ -251,21 +280,25 @@ class Encoding {
           if (mutation_ != Mutation::SequenceNoAdvance && k + 1 < count) go = go || childInv[k + 1];
           cases.push_back(n.act[k] && go);
         }
-        step.push_back(*n.com == anyOf(cases));
+        addStep(*n.com == anyOf(cases));
       } else {
-        step.push_back(*n.com == (*n.hasActive && anyOf(childApp)));
+        addStep(*n.com == (*n.hasActive && anyOf(childApp)));
       }
       defineSelection(i);
-      step.push_back(*n.selAny == anyOf(n.sel));
-      step.push_back(*n.acc == *n.selAny);  // A6
+      owner_ = static_cast<std::int32_t>(i);
+      link_ = false;
+      addStep(*n.selAny == anyOf(n.sel));
+      addStep(*n.acc == *n.selAny);  // A6
     }
     // A3
+    link_ = true;
     if (mutation_ == Mutation::IgnoreCommitment) {
-      step.push_back(*n.cmt == ctx_.bool_val(false));
+      addStep(*n.cmt == ctx_.bool_val(false));
     } else {
-      step.push_back(*n.cmt == (*n.w && *n.com));
+      addStep(*n.cmt == (*n.w && *n.com));
     }
-    step.push_back(*n.app == (*n.cmt || *n.inv));
+    addStep(*n.app == (*n.cmt || *n.inv));
+    link_ = false;
     (void)id;
   }
 
@@ -291,7 +324,7 @@ class Encoding {
           committedSel = committedSel || (n.act[k - 1] && !*node(child(i, k - 1)).cmt && *cur.acc);
         }
         const z3::expr entry = k == 0 ? (*first.inv && *first.acc) : ctx_.bool_val(false);
-        step.push_back(n.sel[k] == z3::ite(*n.committedSeq, committedSel, entry));
+        addStep(n.sel[k] == z3::ite(*n.committedSeq, committedSel, entry));
       }
       n.heldOk = ctx_.bool_val(false);
       return;
@@ -349,43 +382,49 @@ class Encoding {
       }
       case arb::NodeKind::Random: {  // R2-R3: the draws end on some admissible candidate
         const z3::expr any = fresh("anyCand." + id, anyOf(n.cand));
-        (void)atMostOne(n.in.pick, "pickLadder." + id, step);
+        std::vector<z3::expr> amo;
+        (void)atMostOne(n.in.pick, "pickLadder." + id, amo);
+        for (const auto& e : amo) addStep(e);
         std::vector<z3::expr> picks;
         for (std::size_t k = 0; k < count; ++k) picks.push_back(n.in.pick[k] && n.cand[k]);
-        step.push_back(z3::implies(any, anyOf(picks)));
+        addStep(z3::implies(any, anyOf(picks)));
         for (std::size_t k = 0; k < count; ++k) rest.push_back(any && n.in.pick[k] && n.cand[k]);
         break;
       }
       default: rest.assign(count, ctx_.bool_val(false)); break;
     }
-    for (std::size_t k = 0; k < count; ++k) step.push_back(n.sel[k] == z3::ite(*n.heldOk, n.act[k], rest[k]));
+    for (std::size_t k = 0; k < count; ++k) addStep(n.sel[k] == z3::ite(*n.heldOk, n.act[k], rest[k]));
   }
 
   void defineNext() {
+    link_ = true;
     for (std::size_t i = 0; i < s_.size(); ++i) {
       Node& n = nodes_[i];
+      owner_ = static_cast<std::int32_t>(i);
       for (std::size_t k = 0; k < n.sel.size(); ++k) {
         n.actNext.push_back(fresh("next.active." + std::to_string(i) + "." + std::to_string(k), *n.onNew && n.sel[k]));
       }
     }
     // D1, G2
-    step.push_back(*nodes_[0].onNew == (*nodes_[0].app && *nodes_[0].acc));
-    step.push_back(rootInControlNext == *nodes_[0].onNew);
+    owner_ = 0;
+    addStep(*nodes_[0].onNew == (*nodes_[0].app && *nodes_[0].acc));
+    addStep(rootInControlNext == *nodes_[0].onNew);
     for (std::size_t i = 0; i < s_.size(); ++i) {
       const auto& info = s_[i];
       Node& n = nodes_[i];
+      owner_ = static_cast<std::int32_t>(i);
       if (info.parent >= 0) {
         const Node& p = nodes_[static_cast<std::size_t>(info.parent)];
         const auto k = static_cast<std::size_t>(info.indexInParent);
-        step.push_back(*n.onNew == (*p.onNew && p.sel[k]));
-        step.push_back(*n.wNext == (*p.wNext && p.actNext[k]));
+        addStep(*n.onNew == (*p.onNew && p.sel[k]));
+        addStep(*n.wNext == (*p.wNext && p.actNext[k]));
       } else {
-        step.push_back(*n.wNext == rootInControlNext);
+        addStep(*n.wNext == rootInControlNext);
       }
       if (isLeaf(i)) continue;
       std::vector<z3::expr> stays;
       for (std::size_t k = 0; k < n.sel.size(); ++k) stays.push_back(n.act[k] && n.sel[k]);
-      step.push_back(*n.sinceNext == z3::ite(*n.onNew && !(*n.w && anyOf(stays)), now, *n.since));
+      addStep(*n.sinceNext == z3::ite(*n.onNew && !(*n.w && anyOf(stays)), now, *n.since));
       // Inv after the tick: in control iff exactly one active option.
       std::vector<z3::expr> pairwiseFree;
       const z3::expr some = atMostOne(n.actNext, "nextLadder." + std::to_string(i), pairwiseFree);
@@ -410,9 +449,12 @@ class Encoding {
 
   std::vector<Named> violationsI1() {
     std::vector<Named> v;
-    v.push_back({!decided(), "the tick has no decision (D1)"});
+    v.push_back({!decided(), "the tick has no decision (D1)", 0});
     for (std::size_t i = 0; i < s_.size(); ++i) {
-      if (isLeaf(i)) v.push_back({*nodes_[i].onNew && !*nodes_[i].acc, "the command of '" + s_[i].name + "' is handed out but not accepted"});
+      if (isLeaf(i)) {
+        v.push_back({*nodes_[i].onNew && !*nodes_[i].acc, "the command of '" + s_[i].name + "' is handed out but not accepted",
+                     s_[i].parent < 0 ? 0 : s_[i].parent});
+      }
     }
     return v;
   }
@@ -427,7 +469,7 @@ class Encoding {
     return {{allOf(othersFail) && !*node(fallback).onNew,
              "every option of the root before '" + s_[static_cast<std::size_t>(root.children.back())].name +
                  "' is not applicable or fails, yet the fallback '" + s_[static_cast<std::size_t>(fallback)].name +
-                 "' is not selected"}};
+                 "' is not selected", 0}};
   }
 
   /// The most favourable inputs for the fallback: every other behavior as inactive as its
@@ -470,7 +512,7 @@ class Encoding {
 
   std::vector<Named> violationsI4() {
     std::vector<Named> v;
-    v.push_back({decided() && !*nodes_[0].app, "the root decides without being applicable"});
+    v.push_back({decided() && !*nodes_[0].app, "the root decides without being applicable", 0});
     for (std::size_t i = 0; i < s_.size(); ++i) {
       if (isLeaf(i)) continue;
       const auto& n = nodes_[i];
@@ -619,6 +661,62 @@ class Encoding {
     return ce;
   }
 
+  /// The assertions a local query around arbitrator `node` needs: the bodies of the node and
+  /// of its parent, the links of those and of their options, the bodies and contracts of
+  /// behavior options, the parts of Inv they own, and the lemma wNext = onNewPath for the
+  /// topmost of them (true of the full encoding by induction from the root, where both are
+  /// D1's "decided"). Every other variable is free, so the local query over-approximates the
+  /// full one: local unsat implies unsat.
+  std::vector<z3::expr> localBase(std::int32_t node, bool withContracts) const {
+    std::vector<std::int32_t> bodies{node};
+    const auto parent = s_[static_cast<std::size_t>(node)].parent;
+    if (parent >= 0) bodies.push_back(parent);
+    std::vector<char> body(s_.size(), 0);
+    std::vector<char> link(s_.size(), 0);
+    for (const auto b : bodies) {
+      body[static_cast<std::size_t>(b)] = 1;
+      link[static_cast<std::size_t>(b)] = 1;
+      for (const auto c : s_[static_cast<std::size_t>(b)].children) {
+        link[static_cast<std::size_t>(c)] = 1;
+        if (isLeaf(static_cast<std::size_t>(c))) body[static_cast<std::size_t>(c)] = 1;
+      }
+    }
+    if (byOwner_.empty()) indexByOwner();
+    std::vector<z3::expr> out;
+    std::vector<std::int32_t> owners;
+    for (std::size_t i = 0; i < s_.size(); ++i) {
+      if (body[i] || link[i]) owners.push_back(static_cast<std::int32_t>(i));
+    }
+    for (const auto o : owners) {
+      const auto& mine = byOwner_[static_cast<std::size_t>(o)];
+      for (const auto k : mine.step) {
+        if (stepTag[k].link ? link[static_cast<std::size_t>(o)] : body[static_cast<std::size_t>(o)]) out.push_back(step[k]);
+      }
+      if (!body[static_cast<std::size_t>(o)]) continue;
+      for (const auto k : mine.invariant) out.push_back(invariant[k]);
+      if (withContracts) {
+        for (const auto k : mine.contracts) out.push_back(contracts[k]);
+      }
+    }
+    const auto top = static_cast<std::size_t>(bodies.back());
+    out.push_back(*nodes_[top].wNext == *nodes_[top].onNew);
+    return out;
+  }
+
+  struct Owned {
+    std::vector<std::size_t> step, invariant, contracts;
+  };
+  mutable std::vector<Owned> byOwner_;
+  void indexByOwner() const {
+    byOwner_.assign(s_.size(), Owned{});
+    const auto put = [&](std::int32_t owner, std::vector<std::size_t> Owned::*list, std::size_t k) {
+      if (owner >= 0) (byOwner_[static_cast<std::size_t>(owner)].*list).push_back(k);
+    };
+    for (std::size_t k = 0; k < stepTag.size(); ++k) put(stepTag[k].owner, &Owned::step, k);
+    for (std::size_t k = 0; k < invariantTag.size(); ++k) put(invariantTag[k].owner, &Owned::invariant, k);
+    for (std::size_t k = 0; k < contractTag.size(); ++k) put(contractTag[k].owner, &Owned::contracts, k);
+  }
+
   std::string declarations() const {
     std::ostringstream out;
     for (const auto& d : declared_) out << d << '\n';
@@ -650,7 +748,8 @@ std::string describeViolation(const z3::model& m, const std::vector<Named>& v) {
 struct Checker {
   z3::context& ctx;
   Encoding& enc;
-  z3::solver& solver;
+  z3::solver& solver;                 // incremental: concrete checks while shrinking
+  const std::vector<z3::expr>& base;  // step, Inv and (if assumed) the contracts
   const EncodingOptions& options;
 
   /// Does `violation` hold for the concrete tick `ce` (inputs fixed, picks as given)?
@@ -696,38 +795,32 @@ struct Checker {
   void run(CheckResult& result, const std::vector<Named>& violations, bool expectSat = false) {
     const auto t0 = Clock::now();
     const z3::expr violation = disjunction(ctx, violations);
-    solver.push();
-    solver.add(violation);
-    const auto answer = solver.check();
+    // A fresh solver per query: without push/pop z3 preprocesses the problem (solve-eqs
+    // eliminates the definitional equations), which is 10-100x faster on large graphs than
+    // the incremental solver.
+    z3::solver query(ctx);
+    for (const auto& e : base) query.add(e);
+    query.add(violation);
+    const auto answer = query.check();
     if (answer == z3::unknown) {
-      solver.pop();
       result.verdict = CheckResult::Verdict::NotChecked;
-      result.detail = "the solver answered unknown: " + solver.reason_unknown();
+      result.detail = "the solver answered unknown: " + query.reason_unknown();
       result.seconds += since(t0);
       return;
     }
     const bool sat = answer == z3::sat;
     if (expectSat) {
-      if (sat) {
-        Counterexample w = enc.extract(solver.get_model());
-        w.detail = "witness";
-        result.counterexample.reset();
-        result.verdict = CheckResult::Verdict::Holds;
-      } else {
-        result.verdict = CheckResult::Verdict::Violated;
-      }
-      solver.pop();
+      result.counterexample.reset();
+      result.verdict = sat ? CheckResult::Verdict::Holds : CheckResult::Verdict::Violated;
       result.seconds += since(t0);
       return;
     }
     if (!sat) {
-      solver.pop();
       if (result.verdict != CheckResult::Verdict::Violated) result.verdict = CheckResult::Verdict::Holds;
       result.seconds += since(t0);
       return;
     }
-    Counterexample ce = enc.extract(solver.get_model());
-    solver.pop();
+    Counterexample ce = enc.extract(query.get_model());
     if (options.shrink) ce = shrink(violation, ce);
     // Describe the (shrunk) violation from a model of the concrete tick.
     solver.push();
@@ -742,26 +835,33 @@ struct Checker {
   }
 };
 
-/// Runs one query per arbitrator (sound: the disjunction of all violations is satisfiable iff
-/// one group's is), stopping at the first violated group. Much faster than one big query.
-void runSplit(Checker& checker, CheckResult& result, const std::vector<Named>& violations) {
-  // At most kParts queries: each one re-propagates the whole encoding, so one query per
-  // arbitrator would make large graphs quadratic.
-  constexpr std::size_t kParts = 24;
-  std::map<std::int32_t, std::vector<Named>> byNode;
-  for (const auto& v : violations) byNode[v.node].push_back(v);
-  const std::size_t perPart = (byNode.size() + kParts - 1) / kParts;
-  std::map<std::size_t, std::vector<Named>> parts;
-  std::size_t rank = 0;
-  for (auto& [node, list] : byNode) {
-    auto& part = parts[rank++ / (perPart == 0 ? 1 : perPart)];
-    part.insert(part.end(), list.begin(), list.end());
-  }
+/// Runs the violations of each arbitrator first as a small local query (Encoding::localBase,
+/// an over-approximation: unsat there is unsat in the full encoding) and only the parts that
+/// are satisfiable locally against the full encoding, which decides them and yields the
+/// counterexample. Sound and, for a graph whose invariants hold, linear in the graph.
+void runLocal(Checker& checker, CheckResult& result, const std::vector<Named>& violations, bool withContracts) {
+  const auto t0 = Clock::now();
+  std::map<std::int32_t, std::vector<Named>> parts;
+  for (const auto& v : violations) parts[v.node].push_back(v);
+  std::vector<Named> global;
+  z3::solver local(checker.ctx, z3::solver::simple());
   for (const auto& [node, part] : parts) {
-    checker.run(result, part);
-    if (result.verdict != CheckResult::Verdict::Holds) return;
+    if (node < 0) {
+      global.insert(global.end(), part.begin(), part.end());
+      continue;
+    }
+    local.push();
+    for (const auto& e : checker.enc.localBase(node, withContracts)) local.add(e);
+    local.add(disjunction(checker.ctx, part));
+    if (local.check() != z3::unsat) global.insert(global.end(), part.begin(), part.end());
+    local.pop();
   }
-  if (parts.empty()) result.verdict = CheckResult::Verdict::Holds;
+  result.seconds += since(t0);
+  if (global.empty()) {
+    result.verdict = CheckResult::Verdict::Holds;
+    return;
+  }
+  checker.run(result, global);
 }
 
 void addAll(z3::solver& solver, const std::vector<z3::expr>& items) {
@@ -789,13 +889,14 @@ VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptio
   z3::context ctx;
   Encoding enc(ctx, structure, options.mutation);
   z3::solver solver(ctx);
-  addAll(solver, enc.step);
-  addAll(solver, enc.invariant);
-  if (options.assumeContracts) addAll(solver, enc.contracts);
+  std::vector<z3::expr> base = enc.step;
+  base.insert(base.end(), enc.invariant.begin(), enc.invariant.end());
+  if (options.assumeContracts) base.insert(base.end(), enc.contracts.begin(), enc.contracts.end());
+  addAll(solver, base);
   report.encodeSeconds = since(t0);
   report.variables = enc.variableCount();
   report.assertions = enc.step.size() + enc.invariant.size() + enc.contracts.size();
-  Checker checker{ctx, enc, solver, options};
+  Checker checker{ctx, enc, solver, base, options};
 
   const auto row = [&](const char* id, const char* title) -> CheckResult& {
     report.results.push_back(CheckResult{id, title, CheckResult::Verdict::NotChecked, "smt", 0.0, {}, {}});
@@ -804,10 +905,10 @@ VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptio
 
   {
     auto& r = row("Inv", "structural invariant G1 is inductive");
-    runSplit(checker, r, enc.violationsInv());
+    runLocal(checker, r, enc.violationsInv(), options.assumeContracts);
   }
   { auto& r = row("I1", "never no decision");
-    checker.run(r, enc.violationsI1()); }
+    runLocal(checker, r, enc.violationsI1(), options.assumeContracts); }
   const auto fallback = fallbackOf(structure);
   {
     auto& r = row("I2", "fallback reachable and not shadowed");
@@ -815,7 +916,7 @@ VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptio
       r.verdict = CheckResult::Verdict::Violated;
       r.detail = "the root has no fallback: it has no options";
     } else {
-      checker.run(r, enc.violationsI2Reach(fallback));
+      runLocal(checker, r, enc.violationsI2Reach(fallback), options.assumeContracts);
       if (r.verdict == CheckResult::Verdict::Holds) {
         // Not shadowed: from every state satisfying Inv, the inputs most favourable to the
         // fallback select it.
@@ -827,11 +928,11 @@ VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptio
     }
   }
   { auto& r = row("I3", "commitment respected");
-    runSplit(checker, r, enc.violationsI3()); }
+    runLocal(checker, r, enc.violationsI3(), options.assumeContracts); }
   { auto& r = row("I4", "only applicable (and accepted) options are selected");
-    runSplit(checker, r, enc.violationsI4()); }
+    runLocal(checker, r, enc.violationsI4(), options.assumeContracts); }
   { auto& r = row("I5", "scheme order (priority, sequence, cost; random candidates)");
-    runSplit(checker, r, enc.violationsI5()); }
+    runLocal(checker, r, enc.violationsI5(), options.assumeContracts); }
   {
     auto& r = row("I2-witness", "the fallback can be selected (satisfiable)");
     if (fallback < 0) {
