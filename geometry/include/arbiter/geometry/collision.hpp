@@ -1,8 +1,9 @@
 #pragma once
 // Collision checks of an ego trajectory against predicted objects, time-aligned: at every ego
 // trajectory sample the objects' predictions are interpolated to the same time, so two boxes
-// are only compared at the same instant. Boxes are oriented rectangles (footprints); a broad
-// phase on bounding circles prunes pairs before FCL's narrow phase (inside geometry/src).
+// are only compared at the same instant. Boxes are oriented rectangles (footprints); bounding
+// circles and a 2-D separating-axis test prune pairs before FCL's narrow phase (inside
+// geometry/src), which confirms collisions and computes distances.
 // Also: gap and time-to-collision to the leading and following objects on a lane, for the
 // lane-change gap test of ChangeLane.
 
