@@ -14,3 +14,7 @@ foreach(module IN LISTS ARBITER_MODULES)
 endforeach()
 arbiter_warnings(arbiter)
 install(TARGETS arbiter RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Subcommands that print JSON (map info, reports) use nlohmann-json directly.
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(arbiter PRIVATE nlohmann_json::nlohmann_json)
