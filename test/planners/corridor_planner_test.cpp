@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 
@@ -252,6 +253,49 @@ TEST(planners_CorridorPlanner, ExactDerivativesPassIpoptsDerivativeChecker) {
   EXPECT_NE(log.find("Starting derivative checker for second derivatives"), std::string::npos);
   EXPECT_NE(log.find("No errors detected by derivative checker."), std::string::npos) << log.substr(0, 4000);
   EXPECT_EQ(log.find("Derivative checker detected"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace arbiter::planners
+
+namespace arbiter::planners {
+namespace {
+
+// Random scenarios (fixed seed): every result is either a failure value without a trajectory
+// or a trajectory that passes the independent checker; and most of them are feasible (the
+// failures are leaders or stops too close to brake for).
+TEST(planners_CorridorPlanner, RandomScenariosGiveCheckedTrajectoriesOrFailureValues) {
+  std::mt19937 rng(7);
+  const auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  int feasible = 0;
+  constexpr int kScenarios = 40;
+  CorridorPlanner planner;  // shared: also exercises warm starts across unrelated problems
+  for (int i = 0; i < kScenarios; ++i) {
+    RoadScenarioOptions o;
+    o.radius = uniform(0.0, 1.0) < 0.25 ? 0.0 : uniform(40.0, 300.0);
+    o.lead_in = uniform(12.0, 60.0);
+    o.speed_limit = uniform(8.0, 25.0);
+    o.ego_speed = uniform(0.0, 20.0);
+    // Within +-0.4 m the covering circles of a 1.9 m vehicle start inside a 3.5 m lane (at
+    // 0.5 m they stick out, and the planner reports the start infeasible; see docs).
+    o.ego_offset = uniform(-0.4, 0.4);
+    o.corridor_all_lanes = uniform(0.0, 1.0) < 0.3;
+    o.leader = uniform(0.0, 1.0) < 0.5;
+    o.leader_gap = uniform(15.0, 60.0);
+    o.leader_speed = uniform(0.0, 15.0);
+    o.stop_at = uniform(0.0, 1.0) < 0.3 ? uniform(10.0, 80.0) : -1.0;
+    auto scenario = makeRoadScenario(o);
+    scenario.problem.ego.time = 0.1 * i;
+    const PlanResult result = planAndCheck(planner, scenario.problem);
+    if (result.ok()) {
+      ++feasible;
+    } else {
+      EXPECT_NE(result.status, PlanStatus::kSuccess);
+      EXPECT_FALSE(result.message.empty()) << "scenario " << i;
+      EXPECT_FALSE(result.ipopt_status_name.empty()) << "scenario " << i;
+    }
+  }
+  EXPECT_GE(feasible, kScenarios * 3 / 4);
 }
 
 }  // namespace
