@@ -192,6 +192,19 @@ TEST(planners_CorridorPlanner, OffsetStartReturnsToTheReferenceLine) {
   EXPECT_LT(std::abs(result.trajectory->points.back().position.y()), 0.2);
 }
 
+TEST(planners_CorridorPlanner, MoreCoveringCirclesAdmitAStartFurtherOffCentre) {
+  RoadScenarioOptions o;
+  o.ego_offset = 0.55;  // 3 circles allow 0.46 m in a 3.5 m lane, 5 circles 0.64 m
+  const auto scenario = makeRoadScenario(o);
+  CorridorPlanner three;
+  EXPECT_FALSE(planAndCheck(three, scenario.problem).ok());
+  VehicleParameters vehicle;
+  vehicle.covering_circles = 5;
+  CorridorPlanner five(vehicle);
+  const PlanResult result = planAndCheck(five, scenario.problem);
+  ASSERT_TRUE(result.ok()) << result.message;
+}
+
 TEST(planners_CorridorPlanner, MalformedInputIsAFailureValue) {
   CorridorProblem problem;
   problem.reference = {{0, 0}, {1, 0}};
