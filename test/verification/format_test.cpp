@@ -177,3 +177,25 @@ TEST(TraceFormat, JsonLinesRoundTrip) {
 }
 
 }  // namespace
+
+namespace {
+
+// The JSON Schema accepts every example graph and rejects a wrong kind (checked with Python's
+// jsonschema when present; one interpreter for all files).
+TEST(GraphFormat, ExampleGraphsValidateAgainstTheSchema) {
+  const std::string probe = "python3 -c 'import jsonschema' > /dev/null 2>&1";
+  if (std::system(probe.c_str()) != 0) GTEST_SKIP() << "python3 with jsonschema is not installed";
+  const auto schema = std::filesystem::path(ARBITER_SOURCE_DIR) / "verification" / "schema" / "arbiter-graph.schema.json";
+  const auto bad = std::filesystem::temp_directory_path() / "arbiter-schema-bad.json";
+  std::ofstream(bad) << R"({"format": "arbiter-graph", "version": 1, "root": {"name": "A", "kind": "prio", "options": []}})";
+  std::string command =
+      "python3 -c 'import json, sys, jsonschema\n"
+      "v = jsonschema.Draft202012Validator(json.load(open(sys.argv[1])))\n"
+      "ok = all(v.is_valid(json.load(open(f))) for f in sys.argv[3:])\n"
+      "sys.exit(0 if ok and not v.is_valid(json.load(open(sys.argv[2]))) else 1)' '" +
+      schema.string() + "' '" + bad.string() + "'";
+  for (const auto& g : arbiter::test::exampleGraphs()) command += " '" + (kGraphs / g.file).string() + "'";
+  EXPECT_EQ(std::system(command.c_str()), 0);
+}
+
+}  // namespace
