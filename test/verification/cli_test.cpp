@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include "arbiter/verification/format.hpp"
 
@@ -33,7 +34,7 @@ Result cli(const std::string& args) {
 }
 
 std::filesystem::path scratch() {
-  const auto dir = std::filesystem::temp_directory_path() / "arbiter-cli-test";
+  const auto dir = std::filesystem::temp_directory_path() / ("arbiter-cli-test-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return dir;
 }

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 
 #include "arbiter/verification/format.hpp"
 #include "arbiter/verification/replay.hpp"
@@ -186,7 +187,7 @@ TEST(GraphFormat, ExampleGraphsValidateAgainstTheSchema) {
   const std::string probe = "python3 -c 'import jsonschema' > /dev/null 2>&1";
   if (std::system(probe.c_str()) != 0) GTEST_SKIP() << "python3 with jsonschema is not installed";
   const auto schema = std::filesystem::path(ARBITER_SOURCE_DIR) / "verification" / "schema" / "arbiter-graph.schema.json";
-  const auto bad = std::filesystem::temp_directory_path() / "arbiter-schema-bad.json";
+  const auto bad = std::filesystem::temp_directory_path() / ("arbiter-schema-bad-" + std::to_string(::getpid()) + ".json");
   std::ofstream(bad) << R"({"format": "arbiter-graph", "version": 1, "root": {"name": "A", "kind": "prio", "options": []}})";
   std::string command =
       "python3 -c 'import json, sys, jsonschema\n"

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <unistd.h>
 #include <sstream>
 
 #include "arbiter/verification/format.hpp"
@@ -140,7 +141,7 @@ bool onPath(const char* tool) { return !run(std::string("command -v ") + tool).e
 
 TEST(SmtLib, Z3AndCvc5AgreeWithTheInProcessCheck) {
   if (!onPath("z3") || !onPath("cvc5")) GTEST_SKIP() << "z3 or cvc5 command line missing (Debian packages z3, cvc5)";
-  const auto dir = std::filesystem::temp_directory_path() / "arbiter-smtlib-test";
+  const auto dir = std::filesystem::temp_directory_path() / ("arbiter-smtlib-test-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   for (const auto& g : arbiter::test::exampleGraphs()) {
     SCOPED_TRACE(g.file);
