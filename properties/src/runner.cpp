@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <charconv>
 #include <chrono>
+#include <cstdlib>
 #include <iomanip>
+#include <iostream>
 #include <ostream>
 #include <random>
 #include <sstream>
@@ -92,7 +94,7 @@ void usage(std::ostream& out) {
          "  --max-ticks T   longest tick table (default 12)\n"
          "  --max-depth D   deepest random graph (default 5), --max-width W: options per arbitrator (8)\n"
          "  --no-shrink     report the first counterexample as found\n"
-         "  --progress      show progress (default: on from 1000 runs), --no-progress\n"
+         "  --progress      show progress on stderr (default: on from 10000 runs), --no-progress\n"
          "  --list          list the properties and exit\n\n"
          "exit codes: 0 every property holds, 1 a property failed, 2 bad input or usage\n";
 }
@@ -169,7 +171,17 @@ int runProperties(const RunnerOptions& options, const GraphLoader& loader, std::
     std::random_device device;
     seed = (static_cast<std::uint64_t>(device()) << 32) ^ device();
   }
-  const bool progress = options.progress.value_or(options.runs >= 1000);
+  const bool progress = options.progress.value_or(options.runs >= 10000);
+  // RapidCheck announces its configuration (read from RC_PARAMS) on first use: make it name
+  // the seed actually used. The runner passes its parameters to every check itself.
+  ::setenv("RC_PARAMS", ("seed=" + std::to_string(seed) + " max_success=" + std::to_string(options.runs)).c_str(), 1);
+  {
+    // ... and keep that announcement off the report (it goes to std::cerr).
+    std::ostringstream quiet;
+    auto* saved = std::cerr.rdbuf(quiet.rdbuf());
+    (void)rc::detail::configuration();
+    std::cerr.rdbuf(saved);
+  }
 
   out << "arbiter properties: " << selected.size() << " properties, " << options.runs << " cases each, seed " << seed
       << ", " << graphText << "\n";

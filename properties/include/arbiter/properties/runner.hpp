@@ -26,7 +26,7 @@ struct RunnerOptions {
   int maxDepth = 5;
   int maxWidth = 8;
   bool shrink = true;
-  std::optional<bool> progress;    ///< empty: on for runs >= 1000
+  std::optional<bool> progress;    ///< empty: on for runs >= 10000
 };
 
 /// Reads a graph file into a structure; throws std::runtime_error (or std::invalid_argument)
