@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <functional>
 #include <map>
@@ -835,33 +836,60 @@ struct Checker {
   }
 };
 
-/// Runs the violations of each arbitrator first as a small local query (Encoding::localBase,
-/// an over-approximation: unsat there is unsat in the full encoding) and only the parts that
-/// are satisfiable locally against the full encoding, which decides them and yields the
-/// counterexample. Sound and, for a graph whose invariants hold, linear in the graph.
-void runLocal(Checker& checker, CheckResult& result, const std::vector<Named>& violations, bool withContracts) {
-  const auto t0 = Clock::now();
-  std::map<std::int32_t, std::vector<Named>> parts;
-  for (const auto& v : violations) parts[v.node].push_back(v);
-  std::vector<Named> global;
-  z3::solver local(checker.ctx, z3::solver::simple());
-  for (const auto& [node, part] : parts) {
-    if (node < 0) {
-      global.insert(global.end(), part.begin(), part.end());
-      continue;
+/// Local screening: the violations of each arbitrator are first checked as a small local
+/// query (Encoding::localBase, an over-approximation: unsat there is unsat in the full
+/// encoding), in a small z3 context of its own (a solver in the big context pays for the
+/// whole context at every check). One context per arbitrator serves every invariant. Returns,
+/// per invariant, the parts the full encoding must decide, and the seconds spent.
+struct Screened {
+  std::vector<std::vector<Named>> remaining;
+  std::vector<double> seconds;
+};
+
+Screened screenLocally(z3::context& ctx, const Encoding& enc, const std::vector<std::vector<Named>>& invariants,
+                       bool withContracts) {
+  Screened out;
+  out.remaining.resize(invariants.size());
+  out.seconds.assign(invariants.size(), 0.0);
+  std::map<std::int32_t, std::vector<std::pair<std::size_t, std::vector<Named>>>> byNode;
+  for (std::size_t idx = 0; idx < invariants.size(); ++idx) {
+    std::map<std::int32_t, std::vector<Named>> parts;
+    for (const auto& v : invariants[idx]) parts[v.node].push_back(v);
+    for (auto& [node, part] : parts) {
+      if (node < 0) {
+        out.remaining[idx].insert(out.remaining[idx].end(), part.begin(), part.end());
+      } else {
+        byNode[node].emplace_back(idx, std::move(part));
+      }
     }
-    local.push();
-    for (const auto& e : checker.enc.localBase(node, withContracts)) local.add(e);
-    local.add(disjunction(checker.ctx, part));
-    if (local.check() != z3::unsat) global.insert(global.end(), part.begin(), part.end());
-    local.pop();
   }
-  result.seconds += since(t0);
-  if (global.empty()) {
+  for (const auto& [node, items] : byNode) {
+    const auto t0 = Clock::now();
+    z3::context small;
+    z3::solver local(small, z3::solver::simple());
+    const auto move = [&](const z3::expr& e) { return z3::expr(small, Z3_translate(ctx, e, small)); };
+    for (const auto& e : enc.localBase(node, withContracts)) local.add(move(e));
+    const double setup = since(t0) / static_cast<double>(items.size());
+    for (const auto& [idx, part] : items) {
+      const auto t1 = Clock::now();
+      local.push();
+      local.add(move(disjunction(ctx, part)));
+      if (local.check() != z3::unsat) out.remaining[idx].insert(out.remaining[idx].end(), part.begin(), part.end());
+      local.pop();
+      out.seconds[idx] += setup + since(t1);
+    }
+  }
+  return out;
+}
+
+/// A row screened locally: holds if nothing remains, else the full encoding decides the rest.
+void finish(Checker& checker, CheckResult& result, const Screened& screened, std::size_t idx) {
+  result.seconds += screened.seconds[idx];
+  if (screened.remaining[idx].empty()) {
     result.verdict = CheckResult::Verdict::Holds;
     return;
   }
-  checker.run(result, global);
+  checker.run(result, screened.remaining[idx]);
 }
 
 void addAll(z3::solver& solver, const std::vector<z3::expr>& items) {
@@ -903,20 +931,26 @@ VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptio
     return report.results.back();
   };
 
+  const auto fallback = fallbackOf(structure);
+  enum : std::size_t { kInv, kI1, kI2, kI3, kI4, kI5 };
+  const auto screened = screenLocally(
+      ctx, enc,
+      {enc.violationsInv(), enc.violationsI1(), fallback >= 0 ? enc.violationsI2Reach(fallback) : std::vector<Named>{},
+       enc.violationsI3(), enc.violationsI4(), enc.violationsI5()},
+      options.assumeContracts);
   {
     auto& r = row("Inv", "structural invariant G1 is inductive");
-    runLocal(checker, r, enc.violationsInv(), options.assumeContracts);
+    finish(checker, r, screened, kInv);
   }
   { auto& r = row("I1", "never no decision");
-    runLocal(checker, r, enc.violationsI1(), options.assumeContracts); }
-  const auto fallback = fallbackOf(structure);
+    finish(checker, r, screened, kI1); }
   {
     auto& r = row("I2", "fallback reachable and not shadowed");
     if (fallback < 0) {
       r.verdict = CheckResult::Verdict::Violated;
       r.detail = "the root has no fallback: it has no options";
     } else {
-      runLocal(checker, r, enc.violationsI2Reach(fallback), options.assumeContracts);
+      finish(checker, r, screened, kI2);
       if (r.verdict == CheckResult::Verdict::Holds) {
         // Not shadowed: from every state satisfying Inv, the inputs most favourable to the
         // fallback select it.
@@ -928,11 +962,11 @@ VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptio
     }
   }
   { auto& r = row("I3", "commitment respected");
-    runLocal(checker, r, enc.violationsI3(), options.assumeContracts); }
+    finish(checker, r, screened, kI3); }
   { auto& r = row("I4", "only applicable (and accepted) options are selected");
-    runLocal(checker, r, enc.violationsI4(), options.assumeContracts); }
+    finish(checker, r, screened, kI4); }
   { auto& r = row("I5", "scheme order (priority, sequence, cost; random candidates)");
-    runLocal(checker, r, enc.violationsI5(), options.assumeContracts); }
+    finish(checker, r, screened, kI5); }
   {
     auto& r = row("I2-witness", "the fallback can be selected (satisfiable)");
     if (fallback < 0) {
