@@ -256,6 +256,10 @@ rc::Gen<arb::GraphState> genInvState(const arb::GraphStructure& structure) {
       s.activeOption[i] = pick;
       i = static_cast<std::size_t>(structure[i].children[static_cast<std::size_t>(pick)]);
     }
+    // G1: only an arbitrator with an active option has a time.
+    for (std::size_t i = 0; i < n; ++i) {
+      if (s.activeOption[i] < 0) s.activeSince[i] = 0.0;
+    }
     return s;
   });
 }

@@ -349,8 +349,22 @@ TEST(RuleG2, StateFollowsTheNewPathAndSinceOnlyMovesOnAChange) {
   EXPECT_EQ(g.state().activeOption[2], 1);
   EXPECT_DOUBLE_EQ(g.state().activeSince[2], 0.2);
   c->inv = true;
-  g.tick({}, t3);  // the cost arbitrator leaves the path: its active option is cleared
+  g.tick({}, t3);  // the cost arbitrator leaves the path: its active option and time are cleared
   EXPECT_EQ(g.state().activeOption, (std::vector<std::int32_t>{0, -1, -1, -1, -1}));
+  EXPECT_EQ(g.state().activeSince[2], 0.0);
+}
+
+TEST(RuleG1, RestoreDropsTheTimeOfNodesWithoutAnActiveOption) {
+  Probes p;
+  auto inner = std::make_shared<Cost>("Inner", probeCost());
+  inner->addOption(p.make("A", true));
+  auto root = std::make_shared<Priority>("Root");
+  root->addOption(inner).addOption(p.make("B", true));
+  TestGraph g(root, probeVerifier());
+  auto s = g.state();
+  s.activeSince = {1.0, 2.0, 3.0, 4.0};
+  g.restore(s);
+  EXPECT_EQ(g.state().activeSince, (std::vector<double>{0.0, 0.0, 0.0, 0.0}));
 }
 
 TEST(RuleG3, ANodeMayHaveOnlyOnePlace) {

@@ -402,6 +402,15 @@ TEST(RuleK4, ActiveOptionIsKeptDuringTheDwellTime) {
   EXPECT_EQ(chosen(f.g->tick({}, Time{0.5})), "A");
 }
 
+TEST(RuleK4, NoDwellTimeHoldsNothingEvenIfTimeGoesBack) {
+  CostFixture f;  // minDwell 0
+  f.costs(0.0, 1.0, 1.0);
+  EXPECT_EQ(chosen(f.g->tick({}, Time{5.0})), "A");
+  f.costs(0.0, -5.0, 5.0);
+  EXPECT_EQ(chosen(f.g->tick({}, Time{1.0})), "B");  // t - since < 0, but d = 0: no dwell
+  EXPECT_EQ(f.g->trace().nodes[1].selection, Selection::LowestCost);
+}
+
 TEST(RuleK4, DwellDoesNotKeepAnInapplicableOrFailingOption) {
   CostFixture f(CostSettings{0.0, Time{10.0}});
   f.costs(0.0, 1.0, 2.0);

@@ -333,7 +333,7 @@ class Encoding {
 
     // A4: the held option; K4: dwell.
     std::optional<z3::expr> dwell;
-    if (info.kind == arb::NodeKind::Cost) {
+    if (info.kind == arb::NodeKind::Cost && info.minDwell > 0.0) {  // K4: no dwell when d = 0
       dwell = fresh("dwell." + id, now - *n.since < realOf(ctx_, info.minDwell));
     }
     std::vector<z3::expr> heldAccepted;
@@ -425,7 +425,8 @@ class Encoding {
       if (isLeaf(i)) continue;
       std::vector<z3::expr> stays;
       for (std::size_t k = 0; k < n.sel.size(); ++k) stays.push_back(n.act[k] && n.sel[k]);
-      addStep(*n.sinceNext == z3::ite(*n.onNew && !(*n.w && anyOf(stays)), now, *n.since));
+      // G2: since moves on a change, stays while the option stays, is 0 off the path.
+      addStep(*n.sinceNext == z3::ite(*n.onNew, z3::ite(*n.w && anyOf(stays), *n.since, now), realOf(ctx_, 0.0)));
       // Inv after the tick: in control iff exactly one active option.
       std::vector<z3::expr> pairwiseFree;
       const z3::expr some = atMostOne(n.actNext, "nextLadder." + std::to_string(i), pairwiseFree);

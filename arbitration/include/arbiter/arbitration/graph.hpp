@@ -178,7 +178,8 @@ class Graph {
 
   /// Starts the next tick from `state` without any lifecycle notification (for replay and
   /// conformance checks). Throws std::invalid_argument unless the state fits this graph and
-  /// satisfies the structural invariant G1.
+  /// satisfies the structural invariant G1. The activeSince of a node without an active option
+  /// is taken as 0 (G1).
   void restore(const GraphState& state) {
     const auto n = slots_.size();
     if (state.activeOption.size() != n || state.activeSince.size() != n || state.rng.size() != n) {
@@ -207,7 +208,8 @@ class Graph {
     for (std::size_t i = 0; i < n; ++i) {
       persist_[i].inControl = onPath[i];
       persist_[i].activeChild = state.activeOption[i];
-      persist_[i].activeSince = Time{state.activeSince[i]};
+      // G1: only an arbitrator with an active option has a time; any other value is dropped.
+      persist_[i].activeSince = Time{state.activeOption[i] >= 0 ? state.activeSince[i] : 0.0};
       persist_[i].rng = state.rng[i];
     }
     tickCount_ = state.tick;
@@ -461,7 +463,8 @@ class Graph {
       Selection why = Selection::None;
       if (committed(c) && !slot(c).flags.interruptable()) {
         why = Selection::Held;
-      } else if (sl.kind == NodeKind::Cost && now_ - persist(i).activeSince < sl.minDwell && applicable(c)) {
+      } else if (sl.kind == NodeKind::Cost && sl.minDwell > Time{0.0} && now_ - persist(i).activeSince < sl.minDwell &&
+                 applicable(c)) {
         why = Selection::Dwell;
       }
       if (why != Selection::None) {
@@ -594,6 +597,7 @@ class Graph {
       guarded(i, [&] { slot(i).node->loseControl(*env_, now_); });
       persist(i).inControl = false;
       persist(i).activeChild = -1;
+      persist(i).activeSince = Time{0.0};  // G1: no active option, no time
       if (auto* r = record(i)) r->lostControl = true;
     }
     // L1: nodes entering control gain it, root first. G1: the new active path.

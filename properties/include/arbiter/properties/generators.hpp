@@ -62,7 +62,8 @@ rc::Gen<arb::AbstractInputs> genInputs(const arb::GraphStructure& structure, Inp
 rc::Gen<arb::AbstractInputs> genInputs(const arb::GraphStructure& structure, const ShapeConfig& shape);
 
 /// Any state satisfying Inv (G1) for `structure`: the root in control or not, an active path
-/// from the root to a behavior, activeSince in [0, kRestoredStart], random generator states.
+/// from the root to a behavior, activeSince in [0, kRestoredStart] for the arbitrators on it (0
+/// elsewhere, G1), random generator states.
 rc::Gen<arb::GraphState> genInvState(const arb::GraphStructure& structure);
 
 /// Tables of 1..maxTicks rows of genInputs.
