@@ -58,7 +58,11 @@ void BM_SpinCostArbitratorByOptions(benchmark::State& state) {
   for (auto _ : state) {
     const auto results = v::runSpin(model, {workDir("cost-" + std::to_string(n)), 300, 18});
     v::SpinVerification wrapped;
-    wrapped.models.push_back({0, "Cost", static_cast<std::size_t>(n), true, 0.0, results});
+    v::SpinModelReport m;
+    m.name = "Cost";
+    m.options = static_cast<std::size_t>(n);
+    m.results = results;
+    wrapped.models.push_back(std::move(m));
     report(state, wrapped);
   }
 }

@@ -21,3 +21,19 @@ arbiter_cli_test(demo EXIT 0
   OUTPUT "decision: ChangeLaneRight.*decision: ParkNearGoal.*decision: SafeStop.*37 ticks; every tick handed out"
   ARGS demo)
 arbiter_cli_test(demo_bad_option EXIT 2 ERROR "unknown option '--bogus'" ARGS demo --bogus)
+
+if(TARGET arbiter_verification)
+  set(graphs ${PROJECT_SOURCE_DIR}/examples/graphs)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/verify-out)
+  arbiter_cli_test(export_promela EXIT 0 OUTPUT "ltl I3_commitment_respected.*ltl I5_scheme_order"
+    ARGS export --format promela --example experiment)
+  arbiter_cli_test(verify_spin_broken EXIT 1
+    OUTPUT "I1_never_no_decision +VIOLATED.*replay.json.*verification FAILED"
+    ARGS verify --engine spin --out ${out} ${graphs}/broken-no-safestop.json)
+  arbiter_cli_test(verify_all_agree EXIT 0 OUTPUT "I3 +holds +holds +agree.*all invariants hold"
+    ARGS verify --engine all --out ${out} ${graphs}/paper-experiment.json)
+  arbiter_cli_test(verify_spin_compositional EXIT 0
+    OUTPUT "compositional \\(one model per arbitrator\\).*UrbanDriving +I3_commitment_respected +holds.*all invariants hold"
+    ARGS verify --engine spin --out ${out} ${graphs}/paper-automated-driving.json)
+  arbiter_cli_test(verify_unknown_engine EXIT 2 ERROR "unknown engine 'nusmv'" ARGS verify --engine nusmv ${graphs}/paper-experiment.json)
+endif()

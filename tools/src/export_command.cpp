@@ -18,6 +18,7 @@
 #include "arbiter/tools/subcommand.hpp"
 #include "arbiter/verification/format.hpp"
 #include "arbiter/verification/lint.hpp"
+#include "arbiter/verification/promela.hpp"
 #include "arbiter/verification/report.hpp"
 #include "arbiter/verification/smt.hpp"
 
@@ -62,6 +63,8 @@ const std::vector<Format>& formats() {
       {"svg", "the DOT view rendered by Graphviz", svgOf},
       {"smtlib", "SMT-LIB 2 queries of Inv and I1-I5, for z3 or cvc5 (docs/verification.md)",
        [](const arb::GraphStructure& s) { return Exported{true, ver::exportSmtlib(s)}; }},
+      {"promela", "Promela model of the whole graph with LTL properties, for SPIN (docs/verification.md)",
+       [](const arb::GraphStructure& s) { return Exported{true, ver::toPromela(s).text}; }},
   };
   return table;
 }

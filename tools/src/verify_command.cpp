@@ -8,12 +8,14 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <string>
 
 #include "arbiter/tools/subcommand.hpp"
 #include "arbiter/verification/format.hpp"
 #include "arbiter/verification/lint.hpp"
+#include "arbiter/verification/promela.hpp"
 #include "arbiter/verification/replay.hpp"
 #include "arbiter/verification/report.hpp"
 #include "arbiter/verification/smt.hpp"
@@ -24,19 +26,28 @@ namespace ver = arbiter::verification;
 namespace tools = arbiter::tools;
 
 constexpr const char* kUsage =
-    "usage: arbiter verify GRAPH.json [--engine smt] [--json] [--out DIR] [--no-shrink]\n\n"
-    "Lints the graph, then proves with z3, for every state satisfying the structural invariant\n"
-    "Inv (G1): Inv is inductive, I1 never no decision, I2 fallback reachable and not shadowed,\n"
-    "I3 commitment respected, I4 only applicable options selected, I5 scheme order, and that\n"
-    "the fallback can be selected (I2-witness). I6 (lifecycle) is a runtime property.\n"
-    "A violated invariant gets a shrunk counterexample, written to DIR (default: the current\n"
-    "directory) as GRAPH.<id>.replay.json and replayed through the kernel; run it again with\n"
-    "'arbiter replay FILE'.\n\n"
-    "  --engine smt   the engine (smt is the only one in this build)\n"
-    "  --json         print the report as JSON\n"
-    "  --out DIR      where counterexample files go\n"
-    "  --no-shrink    keep counterexamples as the solver found them\n\n"
-    "exit: 0 every invariant holds, 1 a violation or a lint error, 2 bad input\n";
+    "usage: arbiter verify GRAPH.json [--engine smt|spin|all] [--compositional | --monolithic]\n"
+    "                     [--json] [--out DIR] [--no-shrink]\n\n"
+    "Lints the graph, then checks the invariants of docs/semantics.md.\n"
+    "  smt  (default) proves with z3, for every state satisfying the structural invariant Inv\n"
+    "       (G1): Inv is inductive, I1 never no decision, I2 fallback reachable and not shadowed,\n"
+    "       I3 commitment respected, I4 only applicable options selected, I5 scheme order, and\n"
+    "       that the fallback can be selected (I2-witness).\n"
+    "  spin checks every run of the Promela model with SPIN (multi-tick: a committed behavior\n"
+    "       stays, a sequence only moves forward, SafeStop is held while all else fails);\n"
+    "       compositionally (one model per arbitrator) for graphs of more than 8 behaviors.\n"
+    "  all  both, in one table; an invariant on which they disagree is an error.\n"
+    "I6 (lifecycle) is a runtime property (unit tests and RapidCheck properties back it).\n"
+    "A violated invariant gets a counterexample, written to DIR (default: the current\n"
+    "directory) as GRAPH.<id>.replay.json (SPIN: GRAPH.spin.<property>.replay.json) and\n"
+    "replayed through the kernel; run it again with 'arbiter replay FILE'.\n\n"
+    "  --engine E       smt, spin or all\n"
+    "  --compositional  SPIN: one model per arbitrator (default above 8 behaviors)\n"
+    "  --monolithic     SPIN: one model of the whole graph (complete, but slow for big graphs)\n"
+    "  --json           print the report as JSON (smt engine)\n"
+    "  --out DIR        where counterexample files (and SPIN's work folder) go\n"
+    "  --no-shrink      keep SMT counterexamples as the solver found them\n\n"
+    "exit: 0 every invariant holds, 1 a violation, a lint error or a disagreement, 2 bad input\n";
 
 std::string seconds(double s) {
   std::ostringstream out;
@@ -44,9 +55,94 @@ std::string seconds(double s) {
   return out.str();
 }
 
+// SPIN: every model, every property, trails as replay files; with `smt`, the comparison.
+int runSpinEngine(const std::string& graphPath, const arbiter::arbitration::GraphStructure& structure,
+                  const std::vector<ver::Finding>& findings, const std::string& outDir, int composition,
+                  const ver::VerifyReport* smt) {
+  std::size_t behaviors = 0;
+  for (const auto& n : structure) behaviors += n.kind == arbiter::arbitration::NodeKind::Behavior ? 1 : 0;
+  const bool compositional = composition < 0 ? behaviors > ver::kMonolithicBehaviorLimit : composition == 1;
+  const std::string stem = std::filesystem::path(graphPath).stem().string();
+  std::error_code ec;
+  std::filesystem::create_directories(outDir, ec);
+  const auto work = (std::filesystem::path(outDir) / (stem + ".spin")).string();
+  ver::SpinVerification result;
+  try {
+    result = ver::verifyWithSpin(structure, compositional, {work, 300, 20});
+  } catch (const std::exception& e) {
+    std::cerr << "arbiter verify: SPIN could not run: " << e.what() << '\n';
+    return tools::kExitInternalError;
+  }
+  if (!smt) {
+    std::cout << "graph " << graphPath << ": '" << structure[0].name << "', " << structure.size() << " nodes\n";
+    std::cout << "lint: " << (findings.empty() ? "no findings" : std::to_string(findings.size()) + " finding(s)") << '\n';
+    for (const auto& f : findings) std::cout << "  " << f.id << ' ' << ver::toString(f.severity) << ": " << f.message << '\n';
+  }
+  std::cout << "SPIN, " << (compositional ? "compositional (one model per arbitrator)" : "one model of the whole graph")
+            << ", work folder " << work << "\n\n";
+  std::cout << std::left << std::setw(28) << "model" << std::setw(34) << "property" << std::setw(11) << "verdict"
+            << std::setw(9) << "states" << std::setw(13) << "transitions" << std::setw(12) << "time" << "counterexample\n";
+  std::map<std::string, bool> spinHolds;  // invariant -> every property of it passed
+  bool allPassed = true;
+  for (const auto& m : result.models) {
+    for (const auto& r : m.results) {
+      std::string verdict = !r.error.empty() ? "error" : r.passed ? (r.expectViolation ? "found" : "holds")
+                                                                   : (r.expectViolation ? "NOT FOUND" : "VIOLATED");
+      std::string file = "-";
+      if (!r.trail.empty() && !r.passed) {
+        try {
+          const auto replay = ver::replayOfTrail(m.structure, r);
+          file = (std::filesystem::path(outDir) / (stem + ".spin." + m.name + "." + r.property + ".replay.json")).string();
+          std::ofstream(file) << ver::writeReplay(replay);
+        } catch (const std::exception& e) {
+          file = std::string("(no replay: ") + e.what() + ")";
+        }
+      }
+      std::cout << std::left << std::setw(28) << m.name << std::setw(34) << r.property << std::setw(11) << verdict
+                << std::setw(9) << r.states << std::setw(13) << r.transitions << std::setw(12)
+                << (r.checkedTogether ? "(with all)" : seconds(r.seconds)) << file << '\n';
+      if (!r.error.empty()) std::cout << "  " << r.error << '\n';
+      allPassed = allPassed && r.passed;
+      auto [it, inserted] = spinHolds.try_emplace(r.invariant, true);
+      it->second = it->second && r.passed;
+    }
+  }
+  std::cout << "\nSPIN total " << seconds(result.seconds) << '\n';
+  bool agree = true;
+  if (smt) {
+    std::cout << "\n" << std::left << std::setw(11) << "invariant" << std::setw(10) << "smt" << std::setw(10) << "spin"
+              << "agreement\n";
+    for (const char* id : {"I1", "I2", "I3", "I4", "I5"}) {
+      bool smtHolds = true;
+      bool known = false;
+      for (const auto& r : smt->results) {
+        if (r.id == id || (std::string(id) == "I2" && r.id == "I2-witness")) {
+          known = true;
+          smtHolds = smtHolds && r.verdict == ver::CheckResult::Verdict::Holds;
+        }
+      }
+      const auto s = spinHolds.find(id);
+      if (!known || s == spinHolds.end()) continue;
+      const bool same = smtHolds == s->second;
+      agree = agree && same;
+      std::cout << std::left << std::setw(11) << id << std::setw(10) << (smtHolds ? "holds" : "violated") << std::setw(10)
+                << (s->second ? "holds" : "violated") << (same ? "agree" : "DISAGREE") << '\n';
+    }
+    if (!agree) {
+      std::cout << "\nthe engines disagree: a bug in one encoding, or a compositional SPIN check that is incomplete\n"
+                   "for this graph (try --monolithic; docs/verification.md, 'Compositional checking')\n";
+    }
+  }
+  const bool ok = allPassed && agree && !ver::hasErrors(findings) && (!smt || smt->allHold());
+  std::cout << '\n' << (ok ? "all invariants hold" : "verification FAILED") << '\n';
+  return ok ? tools::kExitOk : tools::kExitCheckFailed;
+}
+
 int runVerify(tools::Args args) {
   std::string graphPath;
   std::string outDir = ".";
+  std::string engine = "smt";
+  int composition = -1;  // -1: by size, 0: monolithic, 1: compositional
   bool json = false;
   ver::EncodingOptions options;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -57,6 +153,8 @@ int runVerify(tools::Args args) {
     }
     if (a == "--json") {
       json = true;
+    } else if (a == "--compositional" || a == "--monolithic") {
+      composition = a == "--compositional" ? 1 : 0;
     } else if (a == "--no-shrink") {
       options.shrink = false;
     } else if (a == "--engine" || a == "--out") {
@@ -65,10 +163,11 @@ int runVerify(tools::Args args) {
         return tools::kExitBadInput;
       }
       const auto v = args[++i];
-      if (a == "--engine" && v != "smt") {
-        std::cerr << "arbiter verify: unknown engine '" << v << "' (this build has: smt)\n";
+      if (a == "--engine" && v != "smt" && v != "spin" && v != "all") {
+        std::cerr << "arbiter verify: unknown engine '" << v << "' (expected smt, spin or all)\n";
         return tools::kExitBadInput;
       }
+      if (a == "--engine") engine = std::string(v);
       if (a == "--out") outDir = std::string(v);
     } else if (!a.empty() && a[0] == '-') {
       std::cerr << "arbiter verify: unknown option '" << a << "' (see --help)\n";
@@ -93,6 +192,7 @@ int runVerify(tools::Args args) {
   }
 
   const auto findings = ver::lint(structure);
+  if (engine == "spin") return runSpinEngine(graphPath, structure, findings, outDir, composition, nullptr);
   const auto report = ver::verifySmt(structure, options);
 
   // Counterexample files, each replayed through the kernel at once.
@@ -142,14 +242,20 @@ int runVerify(tools::Args args) {
       std::cout << '\n' << r.id << " (" << r.title << "): " << r.detail << '\n';
       if (!replayed[i].empty()) std::cout << "  replay: " << replayed[i] << '\n';
     }
-    const bool ok = report.allHold() && !ver::hasErrors(findings);
-    std::cout << '\n' << (ok ? "all invariants hold" : "verification FAILED") << '\n';
+    if (engine == "smt") {
+      const bool ok = report.allHold() && !ver::hasErrors(findings);
+      std::cout << '\n' << (ok ? "all invariants hold" : "verification FAILED") << '\n';
+    }
+  }
+  if (engine == "all") {
+    std::cout << "\n";
+    return runSpinEngine(graphPath, structure, findings, outDir, composition, &report);
   }
   return report.allHold() && !ver::hasErrors(findings) ? tools::kExitOk : tools::kExitCheckFailed;
 }
 
 }  // namespace
 
-ARBITER_SUBCOMMAND(verify, "prove the invariants of a graph file with z3 (lint first)", runVerify);
+ARBITER_SUBCOMMAND(verify, "check the invariants of a graph file with z3 and/or SPIN (lint first)", runVerify);
 
 #endif

@@ -3,6 +3,8 @@
 
 #include "arbiter/verification/promela.hpp"
 
+#include "arbiter/verification/lint.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -411,23 +413,27 @@ class Generator {
     // I1 and I2 concern the graph's root; in a compositional model only the real root's.
     const auto& root = at(0);
     const bool priorityRoot = root.kind == arb::NodeKind::Priority && !root.children.empty();
-    const Index fallback = priorityRoot ? root.children.back() : -1;
-    const bool fallbackIsLeaf = fallback >= 0 && at(fallback).kind == arb::NodeKind::Behavior;
+    // F as the SMT proof designates it: the root's last option, or the behavior reached by
+    // following last options down from it (a nested fallback, which the lint reports).
+    const Index designated = priorityRoot ? fallbackOf(s_) : -1;
+    const bool fallbackIsLeaf = designated >= 0 && at(designated).kind == arb::NodeKind::Behavior;
+    const Index fallback = fallbackIsLeaf ? designated : priorityRoot ? root.children.back() : -1;
     out_ << "bool okI1 = true; bool okI2 = true; bool okI3 = true; bool okI4 = true; bool okI5 = true;\n";
     out_ << "inline computeProperties() {\n";
     if (o_.checkRootInvariants) {
       out_ << "  okI1 = decided;   /* I1: every tick has a decision */\n";
       addProperty("I1_never_no_decision", "I1", "every tick hands out a command");
       if (priorityRoot) {
-        out_ << "  /* I2: when every other root option is not applicable or fails, the last option is selected */\n"
-             << "  okI2 = sel[0] == " << root.children.size() - 1;
+        out_ << "  /* I2: when every other root option is not applicable or fails, the fallback is selected */\n"
+             << "  okI2 = " << (fallbackIsLeaf ? "winner == " + std::to_string(fallback)
+                                               : "sel[0] == " + std::to_string(root.children.size() - 1));
         for (std::size_t k = 0; k + 1 < root.children.size(); ++k) {
           const auto c = root.children[k];
           out_ << " || !(ap[" << c << "] == 1 || ev[" << c << "] == 1)";
         }
         out_ << ";\n";
         addProperty("I2_fallback_when_all_else_fails", "I2",
-                    "when every other option of the root is not applicable or fails, the root's last option '" +
+                    "when every other option of the root is not applicable or fails, the fallback '" +
                         at(fallback).name + "' is selected in that tick");
         if (fallbackIsLeaf) {
           addProperty("I2_fallback_reachable", "I2",
@@ -569,7 +575,7 @@ class Generator {
       if (p.name == "I1_never_no_decision") out_ << "ltl " << p.name << " { [] okI1 }\n";
       if (p.name == "I2_fallback_when_all_else_fails") out_ << "ltl " << p.name << " { [] okI2 }\n";
       if (p.name == "I2_fallback_reachable") {
-        out_ << "ltl " << p.name << " { [] (winner != " << at(0).children.back() << ") }\n";
+        out_ << "ltl " << p.name << " { [] (winner != " << fallbackOf(s_) << ") }\n";  // a behavior (see properties())
       }
       if (p.name == "I3_commitment_respected") out_ << "ltl " << p.name << " { [] okI3 }\n";
       if (p.name == "I4_only_applicable_selected") out_ << "ltl " << p.name << " { [] okI4 }\n";

@@ -170,6 +170,7 @@ SpinVerification verifyWithSpin(const arb::GraphStructure& structure, bool compo
     report.name = structure[static_cast<std::size_t>(node)].name;
     report.options = size;
     report.compositional = po.freeOptions;
+    report.structure = s;
     const auto model = toPromela(s, po);
     SpinOptions o = options;
     o.workDir = (fs::path(options.workDir) / ("model-" + std::to_string(node))).string();
@@ -198,18 +199,18 @@ SpinVerification verifyWithSpin(const arb::GraphStructure& structure, bool compo
   return out;
 }
 
-ReplayFile replayOfTrail(const PromelaModel& model, const SpinResult& result) {
+ReplayFile replayOfTrail(const arb::GraphStructure& modelStructure, const SpinResult& result) {
   if (result.trail.empty()) throw std::runtime_error("replay: SPIN gave no trail for " + result.property);
   std::size_t first = 0;
   for (std::size_t k = 0; k + 1 < result.trail.size(); ++k) {
     if (result.trail[k].contextDropped) first = k + 1;
   }
   const std::vector<ModelTick> ticks(result.trail.begin() + static_cast<std::ptrdiff_t>(first), result.trail.end());
-  const auto rows = kernelInputsFor(ticks, model.structure);
+  const auto rows = kernelInputsFor(ticks, modelStructure);
   if (!rows) throw std::runtime_error("replay: no real costs realize the cost choices of this trail");
   ReplayFile replay;
-  replay.structure = model.structure;
-  replay.state = initialState(model.structure);
+  replay.structure = modelStructure;
+  replay.state = initialState(modelStructure);
   replay.state.rootInControl = ticks.front().before.rootInControl;
   replay.state.activeOption = ticks.front().before.activeOption;
   for (std::size_t k = 0; k < rows->size(); ++k) replay.ticks.push_back({static_cast<double>(k), (*rows)[k]});

@@ -140,6 +140,7 @@ struct SpinModelReport {
   std::string name;
   std::size_t options = 0;   ///< options of that arbitrator (compositional), nodes otherwise
   bool compositional = true;
+  arbitration::GraphStructure structure;  ///< the model's graph (the isolated arbitrator, compositional)
   double compileSeconds = 0.0;  ///< spin -a and the C compiler
   std::vector<SpinResult> results;
 };
@@ -159,7 +160,7 @@ SpinVerification verifyWithSpin(const arbitration::GraphStructure& structure, bo
 /// structure (for a compositional model, the isolated arbitrator), the state and inputs of the
 /// trail's ticks after the context's last drop. Throws std::runtime_error when the trail is
 /// empty or its cost choices cannot be realized.
-ReplayFile replayOfTrail(const PromelaModel& model, const SpinResult& result);
+ReplayFile replayOfTrail(const arbitration::GraphStructure& modelStructure, const SpinResult& result);
 
 /// The default: compositional for graphs with more than this many behaviors.
 inline constexpr std::size_t kMonolithicBehaviorLimit = 8;
