@@ -5,6 +5,8 @@
 // Lanelet2 files are projected with a UTM projector (--origin LAT,LON, default 49,8.4 as in
 // Lanelet2's examples). A bad file or argument exits 2 with the loader's message.
 
+#if defined(ARBITER_HAVE_GEOMETRY)
+
 #include <nlohmann/json.hpp>
 
 #include <charconv>
@@ -335,3 +337,5 @@ int runMap(arbiter::tools::Args args) {
 }  // namespace
 
 ARBITER_SUBCOMMAND(map, "inspect, route and draw lanelet maps (Lanelet2, CommonRoad)", runMap);
+
+#endif  // ARBITER_HAVE_GEOMETRY
