@@ -35,5 +35,6 @@ if(TARGET arbiter_verification)
   arbiter_cli_test(verify_spin_compositional EXIT 0
     OUTPUT "compositional \\(one model per arbitrator\\).*UrbanDriving +I3_commitment_respected +holds.*all invariants hold"
     ARGS verify --engine spin --out ${out} ${graphs}/paper-automated-driving.json)
+  arbiter_cli_test(export_svg EXIT 0 OUTPUT "<svg.*UrbanDriving" ARGS export --format svg --example experiment)
   arbiter_cli_test(verify_unknown_engine EXIT 2 ERROR "unknown engine 'nusmv'" ARGS verify --engine nusmv ${graphs}/paper-experiment.json)
 endif()

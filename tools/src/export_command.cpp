@@ -168,6 +168,6 @@ int runExport(tools::Args args) {
 
 }  // namespace
 
-ARBITER_SUBCOMMAND(export, "write a graph as json, dot, svg or smtlib", runExport);
+ARBITER_SUBCOMMAND(export, "write a graph as json, dot, svg, smtlib or promela", runExport);
 
 #endif
