@@ -34,7 +34,7 @@ constexpr const char* kUsage =
     "corridor, the trajectory (footprints every 0.5 s) and the speed profile.\n"
     "Default scenario: curved two-lane road (radius 120 m, 50 km/h), leader 35 m ahead at 30 km/h.\n\n"
     "options:\n"
-    "  --out FILE          SVG to write (default plan.svg)\n"
+    "  --out FILE, -o FILE SVG to write (default plan.svg)\n"
     "  --radius M          radius of the left curve, 0 = straight (default 120)\n"
     "  --speed KMH         ego speed (default 50)\n"
     "  --limit KMH         speed limit (default 50)\n"
@@ -232,7 +232,13 @@ int runPlan(arbiter::tools::Args args) {
       return kExitBadInput;
     }
     const std::string_view value = args[++i];
-    if (arg == "--out") { out = std::string(value); continue; }
+    if (arg == "--out" || arg == "-o") { out = std::string(value); continue; }
+    static constexpr std::string_view kNumeric[] = {"--radius", "--speed", "--limit", "--leader-gap",
+                                                    "--leader-speed", "--stop-at", "--offset", "--width"};
+    if (std::find(std::begin(kNumeric), std::end(kNumeric), arg) == std::end(kNumeric)) {
+      std::cerr << "arbiter plan: unknown option '" << arg << "' (see --help)\n";
+      return kExitBadInput;
+    }
     double x = 0.0;
     if (!parseNumber(value, x)) {
       std::cerr << "arbiter plan: " << arg << " needs a number, got '" << value << "'\n";
