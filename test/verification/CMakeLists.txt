@@ -18,28 +18,27 @@ add_dependencies(verification_cli_tests arbiter_verification_cli)
 target_compile_definitions(verification_cli_tests PRIVATE
   ARBITER_VERIFICATION_CLI="$<TARGET_FILE:arbiter_verification_cli>")
 
+# Conformance properties (RapidCheck, with the properties module's generators), run by ctest
+# with a fixed seed and case count.
+function(verification_rc_test name source rc_params)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE arbiter::verification arbiter::properties
+    rapidcheck_gtest rapidcheck GTest::gtest GTest::gtest_main)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/test-bin)
+  arbiter_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "RC_PARAMS=${rc_params}" LABELS properties)
+endfunction()
+
 if(TARGET arbiter_properties)
   find_package(rapidcheck CONFIG REQUIRED)
   set(ARBITER_CONFORMANCE_RC_PARAMS "seed=4242 max_success=120" CACHE STRING
     "RC_PARAMS of the conformance property run by ctest")
-  add_executable(verification_conformance_tests conformance_test.cpp)
-  target_link_libraries(verification_conformance_tests PRIVATE arbiter::verification arbiter::properties
-    rapidcheck_gtest rapidcheck GTest::gtest GTest::gtest_main)
-  set_target_properties(verification_conformance_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/test-bin)
-  arbiter_warnings(verification_conformance_tests)
-  gtest_discover_tests(verification_conformance_tests DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "RC_PARAMS=${ARBITER_CONFORMANCE_RC_PARAMS}" LABELS properties)
+  verification_rc_test(verification_conformance_tests conformance_test.cpp "${ARBITER_CONFORMANCE_RC_PARAMS}")
 endif()
 
 # SPIN: the Promela model of the paper's and broken graphs, trails replayed in the kernel, and
 # (with properties/) the conformance of SPIN simulations to the kernel.
 arbiter_test(verification_spin_tests SOURCES spin_test.cpp LIBRARIES arbiter::verification arbiter::examples)
 if(TARGET arbiter_properties)
-  add_executable(verification_spin_conformance_tests spin_conformance_test.cpp)
-  target_link_libraries(verification_spin_conformance_tests PRIVATE arbiter::verification arbiter::properties
-    rapidcheck_gtest rapidcheck GTest::gtest GTest::gtest_main)
-  set_target_properties(verification_spin_conformance_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/test-bin)
-  arbiter_warnings(verification_spin_conformance_tests)
-  gtest_discover_tests(verification_spin_conformance_tests DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "RC_PARAMS=seed=2026 max_success=60" LABELS properties)
+  verification_rc_test(verification_spin_conformance_tests spin_conformance_test.cpp "seed=2026 max_success=60")
 endif()
