@@ -6,6 +6,7 @@
 
 #include "arbiter/properties/properties.hpp"
 #include "arbiter/properties/runner.hpp"
+#include "shadowed_fallback.hpp"
 
 namespace arb = arbiter::arbitration;
 namespace props = arbiter::properties;
@@ -26,25 +27,10 @@ void checkAll(const char* graph) {
 RC_GTEST_PROP(ExampleGraphs, ExperimentGraph, ()) { checkAll("experiment"); }
 RC_GTEST_PROP(ExampleGraphs, AutomatedDrivingGraph, ()) { checkAll("automated-driving"); }
 
-// docs/semantics.md, I2 ("statically, no option before F is a last resort that is not
-// interruptable and never fails"): an *interruptable* last resort before F shadows F as well,
-// since P1 takes the first applicable accepted option whatever its flags. The kernel follows
-// P1 (this test); the static clause of I2 is too weak (reported to the lead).
+// docs/semantics.md, I2: an *interruptable* last resort before F shadows F as well, since P1
+// takes the first applicable accepted option whatever its flags.
 TEST(SemanticsNotes, InterruptableLastResortShadowsTheFallback) {
-  arb::GraphStructure s(3);
-  s[0].name = "P0";
-  s[0].kind = arb::NodeKind::Priority;
-  s[0].children = {1, 2};
-  for (std::int32_t i = 1; i <= 2; ++i) {
-    auto& n = s[static_cast<std::size_t>(i)];
-    n.parent = 0;
-    n.indexInParent = i - 1;
-    n.depth = 1;
-    n.contracts = arb::Contracts::lastResort();
-  }
-  s[1].name = "b1";
-  s[1].flags = arb::OptionFlag::Interruptable;
-  s[2].name = "SafeStop";
+  const auto s = arbiter::properties::testing::shadowedFallback();
   arb::validateStructure(s);
   arb::AbstractGraph graph(arb::buildAbstract(s), arb::abstractVerifier());
   // The most hostile inputs the contracts allow: b1 is still invocable and trusted.

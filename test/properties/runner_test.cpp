@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "arbiter/properties/runner.hpp"
+#include "shadowed_fallback.hpp"
 
 namespace arb = arbiter::arbitration;
 namespace props = arbiter::properties;
@@ -26,25 +27,7 @@ Result run(std::vector<std::string_view> args, const props::GraphLoader& loader 
   return {code, out.str(), err.str()};
 }
 
-// P0 = priority(b1 {last resort, interruptable}, SafeStop): b1 never fails, so the fallback is
-// shadowed although b1 is interruptable (see the I2 note in docs/properties.md).
-arb::GraphStructure shadowedFallback() {
-  arb::GraphStructure s(3);
-  s[0].name = "P0";
-  s[0].kind = arb::NodeKind::Priority;
-  s[0].children = {1, 2};
-  for (std::int32_t i = 1; i <= 2; ++i) {
-    auto& n = s[static_cast<std::size_t>(i)];
-    n.parent = 0;
-    n.indexInParent = i - 1;
-    n.depth = 1;
-    n.contracts = arb::Contracts::lastResort();
-  }
-  s[1].name = "b1";
-  s[1].flags = arb::OptionFlag::Interruptable;
-  s[2].name = "SafeStop";
-  return s;
-}
+using arbiter::properties::testing::shadowedFallback;
 
 }  // namespace
 
