@@ -34,6 +34,7 @@ if(TARGET arbiter_properties)
   set(ARBITER_CONFORMANCE_RC_PARAMS "seed=4242 max_success=120" CACHE STRING
     "RC_PARAMS of the conformance property run by ctest")
   verification_rc_test(verification_conformance_tests conformance_test.cpp "${ARBITER_CONFORMANCE_RC_PARAMS}")
+  verification_rc_test(verification_screening_tests screening_test.cpp "seed=31337 max_success=150")
 endif()
 
 # SPIN: the Promela model of the paper's and broken graphs, trails replayed in the kernel, and

@@ -100,6 +100,18 @@ RC_GTEST_PROP(Conformance, KernelTickEqualsEncoding, ()) {
   RC_ASSERT(diff == std::string());
 }
 
+// Wide arbitrators: the encoding's balanced trees (at most one active option, the priority
+// prefix "an earlier candidate") over more options than the default shape has.
+RC_GTEST_PROP(Conformance, WideArbitratorsTickEqualsEncoding, ()) {
+  auto shape = defaultShape();
+  shape.maxNodes = 30;
+  shape.maxDepth = 3;
+  shape.maxWidth = 11;
+  const auto c = *genCase(shape);
+  const auto diff = compare(c, ver::Mutation::None);
+  RC_ASSERT(diff == std::string());
+}
+
 // Kill check: each mutant must be told apart from the kernel by the conformance comparison.
 class KillCheck : public ::testing::TestWithParam<ver::Mutation> {};
 
@@ -142,6 +154,7 @@ TEST_P(KillCheck, MutatedEncodingIsCaught) {
 
 INSTANTIATE_TEST_SUITE_P(Mutants, KillCheck,
                          ::testing::Values(ver::Mutation::IgnoreCommitment, ver::Mutation::IgnoreHysteresis,
-                                           ver::Mutation::SequenceNoAdvance));
+                                           ver::Mutation::SequenceNoAdvance, ver::Mutation::SelectUnverified,
+                                           ver::Mutation::NoHold, ver::Mutation::PriorityEveryCandidate));
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -190,6 +191,25 @@ TEST(Smt, HysteresisMutantDiffers) {
   const auto mutant = ver::evaluateEncoding(s, state, in, 1.0, {}, ver::Mutation::IgnoreHysteresis);
   EXPECT_EQ(real.leaf, 3);
   EXPECT_EQ(mutant.leaf, 4);
+}
+
+}  // namespace
+
+namespace {
+
+// Bug: the shadow check made the fallback commit, which contradicts a declared neverCommits,
+// so the check was vacuous and a fallback shadowed by an always-ready option passed I2.
+TEST(Smt, ShadowCheckRespectsTheFallbacksOwnContracts) {
+  const auto s = ver::parseGraph(R"({"format": "arbiter-graph", "version": 1, "root": {
+      "name": "Root", "kind": "priority", "options": [
+        {"name": "Cruise", "kind": "behavior", "contracts": ["alwaysInvocable", "trusted", "noThrow"]},
+        {"name": "SafeStop", "kind": "behavior",
+         "contracts": ["alwaysInvocable", "trusted", "noThrow", "neverCommits"]}]}})");
+  const auto report = ver::verifySmt(s);
+  const auto i2 = std::find_if(report.results.begin(), report.results.end(), [](const auto& r) { return r.id == "I2"; });
+  ASSERT_NE(i2, report.results.end());
+  EXPECT_EQ(i2->verdict, Verdict::Violated) << i2->detail;
+  EXPECT_NE(i2->detail.find("shadowed"), std::string::npos) << i2->detail;
 }
 
 }  // namespace

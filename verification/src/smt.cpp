@@ -134,7 +134,7 @@ class Encoding {
     std::vector<z3::expr> act, sel, actNext;  // one-hot over the options (all false: none)
     Inputs in;
     // per option of this arbitrator (filled by define): held_k, cand_k, costed_k, eff_k (spec)
-    std::vector<z3::expr> held, cand, costed, effSpec, before;
+    std::vector<z3::expr> held, cand, costed, effSpec, earlierCand;
     std::optional<z3::expr> heldOk, committedSeq;
   };
 
@@ -216,16 +216,41 @@ class Encoding {
     contractTag.push_back({owner_, false});
   }
 
-  /// Constraints: at most one of `b` is true (a ladder of fresh prefix variables: linear).
-  /// Returns "some b is true".
+  /// Constraints: at most one of `b` is true, over a balanced tree: each inner node gets a
+  /// fresh "some below" and the constraint that not both halves have one. Linear in size and
+  /// logarithmic in depth: with a ladder (a linear chain of prefixes) z3's refutations walked
+  /// the chain and wide arbitrators (hundreds of options) took quadratic time. Returns "some
+  /// b is true".
   z3::expr atMostOne(const std::vector<z3::expr>& b, const std::string& name, std::vector<z3::expr>& into) {
     if (b.empty()) return ctx_.bool_val(false);
-    z3::expr prefix = b[0];
-    for (std::size_t k = 1; k < b.size(); ++k) {
-      into.push_back(z3::implies(b[k], !prefix));
-      prefix = fresh(name + "." + std::to_string(k), prefix || b[k]);
-    }
-    return prefix;
+    const std::function<z3::expr(std::size_t, std::size_t)> some = [&](std::size_t lo, std::size_t hi) -> z3::expr {
+      if (hi - lo == 1) return b[lo];
+      const std::size_t mid = lo + (hi - lo) / 2;
+      const z3::expr left = some(lo, mid);
+      const z3::expr right = some(mid, hi);
+      into.push_back(!(left && right));
+      return fresh(name + "." + std::to_string(lo) + "-" + std::to_string(hi - 1), left || right);
+    };
+    return some(0, b.size());
+  }
+
+  /// For each k, "some of b[0..k) is true", over a balanced tree of fresh "some in this range"
+  /// constants: the prefix before k is the disjunction of the at most log2(n) ranges left of
+  /// k on its path to the root (a linear chain would make z3 walk it, see atMostOne).
+  std::vector<z3::expr> somewhereBefore(const std::vector<z3::expr>& b, const std::string& name) {
+    std::vector<z3::expr> before(b.size(), ctx_.bool_val(false));
+    std::vector<std::vector<z3::expr>> parts(b.size());
+    const std::function<z3::expr(std::size_t, std::size_t)> some = [&](std::size_t lo, std::size_t hi) -> z3::expr {
+      if (hi - lo == 1) return b[lo];
+      const std::size_t mid = lo + (hi - lo) / 2;
+      const z3::expr left = some(lo, mid);
+      const z3::expr right = some(mid, hi);
+      for (std::size_t k = mid; k < hi; ++k) parts[k].push_back(left);  // the left half precedes the right half
+      return fresh(name + "." + std::to_string(lo) + "-" + std::to_string(hi - 1), left || right);
+    };
+    if (!b.empty()) (void)some(0, b.size());
+    for (std::size_t k = 0; k < b.size(); ++k) before[k] = anyOf(parts[k]);
+    return before;
   }
 
   void define(std::size_t i) {
@@ -342,21 +367,23 @@ class Encoding {
       const auto& oi = s_[static_cast<std::size_t>(child(i, k))];
       z3::expr held = oi.flags.interruptable() ? ctx_.bool_val(false) : (n.act[k] && *o.cmt);
       if (dwell) held = held || (n.act[k] && *dwell && *o.app);
+      if (mutation_ == Mutation::NoHold) held = ctx_.bool_val(false);
       n.held.push_back(fresh(name("held", k), held));
       heldAccepted.push_back(n.held.back() && *o.acc);
-      n.cand.push_back(fresh(name("cand", k), *o.app && *o.acc));
+      n.cand.push_back(fresh(name("cand", k), mutation_ == Mutation::SelectUnverified ? *o.app : *o.app && *o.acc));
     }
     n.heldOk = fresh("heldOk." + id, anyOf(heldAccepted));
 
     std::vector<z3::expr> rest;  // the selection when nothing is held, one-hot
     switch (info.kind) {
       case arb::NodeKind::Priority: {  // P1: the first candidate
-        z3::expr before = ctx_.bool_val(false);
+        const auto before = somewhereBefore(n.cand, "candBefore." + id);
         for (std::size_t k = 0; k < count; ++k) {
-          n.before.push_back(before);
-          rest.push_back(n.cand[k] && !before);
-          if (k + 1 < count) before = fresh(name("candBefore", k + 1), before || n.cand[k]);
+          rest.push_back(mutation_ == Mutation::PriorityEveryCandidate ? n.cand[k] : n.cand[k] && !before[k]);
         }
+        // For I5 (not the selection): "an earlier option is a candidate", built anew so that
+        // the property does not reuse the selection's terms.
+        n.earlierCand = somewhereBefore(n.cand, "spec.earlierCand." + id);
         break;
       }
       case arb::NodeKind::Cost: {  // K1-K3: the kernel's scan, the last option taken wins
@@ -474,25 +501,96 @@ class Encoding {
                  "' is not selected", 0}};
   }
 
-  /// The most favourable inputs for the fallback: every other behavior as inactive as its
-  /// contracts allow, the fallback as ready as possible.
-  z3::expr minimalInputs(std::int32_t fallback) {
+  /// The inputs most favourable to the fallback, for one behavior: every other behavior as
+  /// inactive as its contracts allow, the fallback as ready as its contracts allow (committed
+  /// unless it declares neverCommits: inputs that break a contract would make the shadow check
+  /// vacuous).
+  [[nodiscard]] arb::LeafInputs favourableInput(std::size_t leaf, std::int32_t fallback) const {
+    const auto& c = s_[leaf].contracts;
+    const bool isFallback = static_cast<std::int32_t>(leaf) == fallback;
+    arb::LeafInputs v;
+    v.invocation = isFallback || c.alwaysInvocable;
+    v.commitment = isFallback && !c.neverCommits;
+    v.accepted = isFallback;
+    v.fault = isFallback || c.noThrow ? arb::Fault::None : arb::Fault::CommandThrows;
+    return v;
+  }
+
+  /// Under the favourable inputs a behavior other than the fallback is applicable and
+  /// accepted whatever the state iff it is always invocable, trusted and never throws.
+  [[nodiscard]] bool readyUnderFavourable(std::size_t leaf) const {
+    const auto& c = s_[leaf].contracts;
+    return c.alwaysInvocable && c.trusted && c.noThrow;
+  }
+
+  /// The favourable inputs of the given behaviors (conditions, verdict, fault; costs free).
+  z3::expr favourableInputs(const std::vector<std::int32_t>& leaves, std::int32_t fallback) {
     std::vector<z3::expr> fix;
-    for (std::size_t i = 0; i < s_.size(); ++i) {
-      if (!isLeaf(i)) continue;
-      const auto& in = nodes_[i].in;
-      const auto& c = s_[i].contracts;
-      if (static_cast<std::int32_t>(i) == fallback) {
-        fix.push_back(*in.inv && *in.com && *in.acc && *in.ok);
-      } else {
-        fix.push_back(*in.inv == ctx_.bool_val(c.alwaysInvocable));
-        fix.push_back(!*in.com);
-        fix.push_back(!*in.acc);
-        fix.push_back(*in.ok == ctx_.bool_val(c.noThrow));
-      }
+    for (const auto leaf : leaves) {
+      const auto i = static_cast<std::size_t>(leaf);
+      fix.push_back(fixConditions(i, favourableInput(i, fallback)));
     }
     return allOf(fix);
   }
+
+  /// The favourable inputs of every behavior.
+  z3::expr minimalInputs(std::int32_t fallback) {
+    std::vector<std::int32_t> leaves;
+    for (std::size_t i = 0; i < s_.size(); ++i) {
+      if (isLeaf(i)) leaves.push_back(static_cast<std::int32_t>(i));
+    }
+    return favourableInputs(leaves, fallback);
+  }
+
+  /// A concrete candidate for the witness: nothing active (the state every run starts in),
+  /// time 0, every cost 0, the favourable inputs.
+  [[nodiscard]] Counterexample idleTick(std::int32_t fallback) const {
+    Counterexample ce;
+    const auto n = s_.size();
+    ce.state.activeOption.assign(n, -1);
+    ce.state.activeSince.assign(n, 0.0);
+    ce.inputs.nodes.resize(n);
+    ce.randomPicks.assign(n, -1);
+    for (std::size_t i = 0; i < n; ++i) {
+      ce.state.rng.push_back(s_[i].seed);
+      if (isLeaf(i)) ce.inputs.nodes[i] = favourableInput(i, fallback);
+    }
+    return ce;
+  }
+
+  /// Parts for the shadow check's lemmas (one per arbitrator below the root whose subtree holds
+  /// no behavior that is ready under the favourable inputs): with the favourable inputs on
+  /// its behavior options and no arbitrator option applicable and accepted, the arbitrator is
+  /// not applicable and accepted either. Unsat for an arbitrator and all arbitrators below it
+  /// means, by induction from the leaves, that under the favourable inputs its subtree never
+  /// offers a candidate, in any state.
+  std::vector<Named> inertUnderFavourable(std::int32_t fallback) {
+    std::vector<char> ready(s_.size(), 0);
+    for (std::size_t i = s_.size(); i-- > 0;) {  // reverse pre-order: options before their arbitrator
+      ready[i] = isLeaf(i) ? (readyUnderFavourable(i) || static_cast<std::int32_t>(i) == fallback) : 0;
+      for (const auto c : s_[i].children) ready[i] = ready[i] || ready[static_cast<std::size_t>(c)];
+    }
+    std::vector<Named> v;
+    for (std::size_t i = 1; i < s_.size(); ++i) {
+      if (isLeaf(i) || ready[i]) continue;
+      std::vector<std::int32_t> leaves;
+      std::vector<z3::expr> premise;
+      for (const auto c : s_[i].children) {
+        if (isLeaf(static_cast<std::size_t>(c))) {
+          leaves.push_back(c);
+        } else {
+          premise.push_back(!offers(c));
+        }
+      }
+      premise.push_back(favourableInputs(leaves, fallback));
+      v.push_back({allOf(premise) && offers(static_cast<std::int32_t>(i)),
+                   "'" + s_[i].name + "' offers a candidate under the favourable inputs", static_cast<std::int32_t>(i)});
+    }
+    return v;
+  }
+
+  /// "Applicable and accepted": what an option must be to be selected (I4).
+  [[nodiscard]] z3::expr offers(std::int32_t i) const { return *node(i).app && *node(i).acc; }
 
   std::vector<Named> violationsI3() {
     std::vector<Named> v;
@@ -543,8 +641,7 @@ class Encoding {
       switch (s_[i].kind) {
         case arb::NodeKind::Priority:
           for (std::size_t k = 0; k < count; ++k) {
-            std::vector<z3::expr> earlier(n.cand.begin(), n.cand.begin() + static_cast<std::ptrdiff_t>(k));
-            v.push_back({n.sel[k] && !n.held[k] && anyOf(earlier),
+            v.push_back({n.sel[k] && !n.held[k] && n.earlierCand[k],
                          name + " selects option " + std::to_string(k) + " although an earlier option is applicable and accepted (P1)", static_cast<std::int32_t>(i)});
           }
           v.push_back({!*n.selAny && anyOf(n.cand), name + " fails although an option is applicable and accepted (P1)", static_cast<std::int32_t>(i)});
@@ -588,6 +685,16 @@ class Encoding {
 
   // ----- concrete values ------------------------------------------------------------------
 
+  /// The initial state: nothing in control, no active option, every `since` 0.
+  z3::expr idleState() {
+    std::vector<z3::expr> f{!rootInControl};
+    for (const auto& n : nodes_) {
+      for (const auto& a : n.act) f.push_back(!a);
+      if (n.since) f.push_back(*n.since == ctx_.real_val(0));
+    }
+    return allOf(f);
+  }
+
   /// Equalities fixing the state, inputs, time and (where >= 0) random picks.
   z3::expr fix(const Counterexample& ce) {
     std::vector<z3::expr> f;
@@ -602,12 +709,7 @@ class Encoding {
         f.push_back(*n.since == realOf(ctx_, ce.state.activeSince[i]));
       }
       const auto& v = ce.inputs.nodes[i];
-      if (n.in.inv) {
-        f.push_back(*n.in.inv == ctx_.bool_val(v.invocation && v.fault != arb::Fault::InvocationThrows));
-        f.push_back(*n.in.com == ctx_.bool_val(v.commitment && v.fault != arb::Fault::CommitmentThrows));
-        f.push_back(*n.in.acc == ctx_.bool_val(v.accepted));
-        f.push_back(*n.in.ok == ctx_.bool_val(v.fault != arb::Fault::CommandThrows));
-      }
+      if (n.in.inv) f.push_back(fixConditions(i, v));
       if (n.in.cost) {
         f.push_back(*n.in.costOk == ctx_.bool_val(!std::isnan(v.cost)));
         // +-inf compare like very large finite costs; the encoding's reals are finite.
@@ -621,6 +723,15 @@ class Encoding {
       }
     }
     return allOf(f);
+  }
+
+  /// Equalities fixing a behavior's conditions, verdict and fault (a throwing condition
+  /// counts as false).
+  z3::expr fixConditions(std::size_t leaf, const arb::LeafInputs& v) {
+    const auto& in = nodes_[leaf].in;
+    return *in.inv == ctx_.bool_val(v.invocation && v.fault != arb::Fault::InvocationThrows) &&
+           *in.com == ctx_.bool_val(v.commitment && v.fault != arb::Fault::CommitmentThrows) &&
+           *in.acc == ctx_.bool_val(v.accepted) && *in.ok == ctx_.bool_val(v.fault != arb::Fault::CommandThrows);
   }
 
   /// The index of the true one of `b` in the model, -1 if none.
@@ -663,45 +774,56 @@ class Encoding {
     return ce;
   }
 
-  /// The assertions a local query around arbitrator `node` needs: the bodies of the node and
-  /// of its parent, the links of those and of their options, the bodies and contracts of
-  /// behavior options, the parts of Inv they own, and the lemma wNext = onNewPath for the
-  /// topmost of them (true of the full encoding by induction from the root, where both are
-  /// D1's "decided"). Every other variable is free, so the local query over-approximates the
-  /// full one: local unsat implies unsat.
-  std::vector<z3::expr> localBase(std::int32_t node, bool withContracts) const {
-    std::vector<std::int32_t> bodies{node};
+  /// The assertions of a local query around arbitrator `node` (its slice): the node's body
+  /// (what it computes from its options' summaries), the links of the node and of its
+  /// options, the bodies and contracts of behavior options, the part of Inv the node owns,
+  /// and two lemmas: `next.inControl = onNewPath` (true of the full encoding by induction
+  /// from the root, where both are D1's "decided") and, below the root, `onNewPath -> APP
+  /// and ACC`: the parent's I4 for this option, used only where the caller has proven it
+  /// (`parentI4Proven`); otherwise the parent's body and links join the slice. Every other
+  /// variable is free, so the slice over-approximates the full encoding: unsat on the slice
+  /// implies unsat on the full encoding.
+  std::vector<z3::expr> sliceOf(std::int32_t node, bool withContracts, bool parentI4Proven) const {
     const auto parent = s_[static_cast<std::size_t>(node)].parent;
-    if (parent >= 0) bodies.push_back(parent);
+    const bool summarizeParent = parent < 0 || parentI4Proven;
+    std::vector<std::int32_t> bodies{node};
+    if (!summarizeParent) bodies.push_back(parent);
     std::vector<char> body(s_.size(), 0);
     std::vector<char> link(s_.size(), 0);
+    std::vector<std::int32_t> owners;
+    const auto addOwner = [&](std::int32_t o) {
+      if (!body[static_cast<std::size_t>(o)] && !link[static_cast<std::size_t>(o)]) owners.push_back(o);
+    };
     for (const auto b : bodies) {
+      addOwner(b);
       body[static_cast<std::size_t>(b)] = 1;
       link[static_cast<std::size_t>(b)] = 1;
       for (const auto c : s_[static_cast<std::size_t>(b)].children) {
+        addOwner(c);
         link[static_cast<std::size_t>(c)] = 1;
         if (isLeaf(static_cast<std::size_t>(c))) body[static_cast<std::size_t>(c)] = 1;
       }
     }
     if (byOwner_.empty()) indexByOwner();
     std::vector<z3::expr> out;
-    std::vector<std::int32_t> owners;
-    for (std::size_t i = 0; i < s_.size(); ++i) {
-      if (body[i] || link[i]) owners.push_back(static_cast<std::int32_t>(i));
-    }
     for (const auto o : owners) {
       const auto& mine = byOwner_[static_cast<std::size_t>(o)];
+      const bool ownBody = body[static_cast<std::size_t>(o)] != 0;
       for (const auto k : mine.step) {
-        if (stepTag[k].link ? link[static_cast<std::size_t>(o)] : body[static_cast<std::size_t>(o)]) out.push_back(step[k]);
+        if (stepTag[k].link || ownBody) out.push_back(step[k]);
       }
-      if (!body[static_cast<std::size_t>(o)]) continue;
+      if (!ownBody) continue;
       for (const auto k : mine.invariant) out.push_back(invariant[k]);
       if (withContracts) {
         for (const auto k : mine.contracts) out.push_back(contracts[k]);
       }
     }
-    const auto top = static_cast<std::size_t>(bodies.back());
-    out.push_back(*nodes_[top].wNext == *nodes_[top].onNew);
+    const auto& top = nodes_[static_cast<std::size_t>(bodies.back())];
+    out.push_back(*top.wNext == *top.onNew);
+    if (summarizeParent && parent >= 0) {
+      const auto& n = nodes_[static_cast<std::size_t>(node)];
+      out.push_back(z3::implies(*n.onNew, *n.app && *n.acc));
+    }
     return out;
   }
 
@@ -750,12 +872,38 @@ std::string describeViolation(const z3::model& m, const std::vector<Named>& v) {
 struct Checker {
   z3::context& ctx;
   Encoding& enc;
-  z3::solver& solver;                 // incremental: concrete checks while shrinking
   const std::vector<z3::expr>& base;  // step, Inv and (if assumed) the contracts
   const EncodingOptions& options;
+  std::optional<z3::solver> incremental;  // concrete checks while shrinking, made on first use
+
+  z3::solver& solver() {
+    if (!incremental) {
+      incremental.emplace(ctx);
+      for (const auto& e : base) incremental->add(e);
+    }
+    return *incremental;
+  }
+
+  z3::solver preprocessingSolver() {
+    return (z3::tactic(ctx, "simplify") & z3::tactic(ctx, "propagate-values") & z3::tactic(ctx, "solve-eqs") &
+            z3::tactic(ctx, "smt"))
+        .mk_solver();
+  }
+
+  static bool isIdle(const arb::GraphState& state) {
+    if (state.rootInControl) return false;
+    for (const auto a : state.activeOption) {
+      if (a >= 0) return false;
+    }
+    for (const auto t : state.activeSince) {
+      if (t != 0.0) return false;
+    }
+    return true;
+  }
 
   /// Does `violation` hold for the concrete tick `ce` (inputs fixed, picks as given)?
   bool holdsFor(const z3::expr& violation, const Counterexample& ce) {
+    auto& solver = this->solver();
     solver.push();
     solver.add(enc.fix(ce));
     solver.add(violation);
@@ -797,10 +945,10 @@ struct Checker {
   void run(CheckResult& result, const std::vector<Named>& violations, bool expectSat = false) {
     const auto t0 = Clock::now();
     const z3::expr violation = disjunction(ctx, violations);
-    // A fresh solver per query: without push/pop z3 preprocesses the problem (solve-eqs
-    // eliminates the definitional equations), which is 10-100x faster on large graphs than
-    // the incremental solver.
-    z3::solver query(ctx);
+    // A fresh solver per query that preprocesses the problem first (solve-eqs eliminates the
+    // definitional equations): 10-100x faster on large graphs than the incremental solver,
+    // and about twice as fast as z3's default solver here.
+    z3::solver query = preprocessingSolver();
     for (const auto& e : base) query.add(e);
     query.add(violation);
     const auto answer = query.check();
@@ -823,8 +971,18 @@ struct Checker {
       return;
     }
     Counterexample ce = enc.extract(query.get_model());
+    if (!isIdle(ce.state)) {
+      // Prefer a counterexample from the initial state (nothing active): it is reachable, and
+      // shrinking, which resets the state first, cannot always get there from another model.
+      z3::solver fromStart = preprocessingSolver();
+      for (const auto& e : base) fromStart.add(e);
+      fromStart.add(violation);
+      fromStart.add(enc.idleState());
+      if (fromStart.check() == z3::sat) ce = enc.extract(fromStart.get_model());
+    }
     if (options.shrink) ce = shrink(violation, ce);
     // Describe the (shrunk) violation from a model of the concrete tick.
+    auto& solver = this->solver();
     solver.push();
     solver.add(enc.fix(ce));
     solver.add(violation);
@@ -837,50 +995,109 @@ struct Checker {
   }
 };
 
-/// Local screening: the violations of each arbitrator are first checked as a small local
-/// query (Encoding::localBase, an over-approximation: unsat there is unsat in the full
-/// encoding), in a small z3 context of its own (a solver in the big context pays for the
-/// whole context at every check). One context per arbitrator serves every invariant. Returns,
-/// per invariant, the parts the full encoding must decide, and the seconds spent.
+/// Local screening: the violations of each arbitrator are first checked on its slice
+/// (Encoding::sliceOf, an over-approximation: unsat there is unsat in the full encoding),
+/// all of its parts at once and, only if that is satisfiable, each invariant's part on its
+/// own. Nodes go in pre-order, so a parent's I4 (invariant `lemmaIndex`), which the slices of
+/// its options use as a lemma, is settled before them. The slices are translated into one
+/// small z3 context (a solver in the encoding's large context pays for all of it at every
+/// check). Larger slices (several arbitrators in one query) were slower: z3's search on one
+/// big disjunction grows faster than linearly.
 struct Screened {
-  std::vector<std::vector<Named>> remaining;
-  std::vector<double> seconds;
+  std::vector<std::vector<Named>> remaining;  ///< per invariant: the parts the full encoding must decide
+  std::vector<double> seconds;                ///< per invariant (a slice's shared check split evenly)
+  std::vector<char> i4Proven;                 ///< per node: its part of I4 is unsat on its slice
 };
 
-Screened screenLocally(z3::context& ctx, const Encoding& enc, const std::vector<std::vector<Named>>& invariants,
-                       bool withContracts) {
-  Screened out;
-  out.remaining.resize(invariants.size());
-  out.seconds.assign(invariants.size(), 0.0);
-  std::map<std::int32_t, std::vector<std::pair<std::size_t, std::vector<Named>>>> byNode;
-  for (std::size_t idx = 0; idx < invariants.size(); ++idx) {
-    std::map<std::int32_t, std::vector<Named>> parts;
-    for (const auto& v : invariants[idx]) parts[v.node].push_back(v);
-    for (auto& [node, part] : parts) {
-      if (node < 0) {
-        out.remaining[idx].insert(out.remaining[idx].end(), part.begin(), part.end());
-      } else {
-        byNode[node].emplace_back(idx, std::move(part));
+class LocalScreen {
+ public:
+  LocalScreen(z3::context& ctx, const Encoding& enc, bool withContracts)
+      : ctx_(ctx), enc_(enc), withContracts_(withContracts) {}
+
+  Screened screen(const std::vector<std::vector<Named>>& invariants, std::size_t lemmaIndex) {
+    Screened out;
+    out.remaining.resize(invariants.size());
+    out.seconds.assign(invariants.size(), 0.0);
+    out.i4Proven.assign(enc_.s_.size(), 0);
+    std::map<std::int32_t, std::vector<std::pair<std::size_t, std::vector<Named>>>> byNode;  // pre-order
+    for (std::size_t idx = 0; idx < invariants.size(); ++idx) {
+      std::map<std::int32_t, std::vector<Named>> parts;
+      for (const auto& v : invariants[idx]) parts[v.node].push_back(v);
+      for (auto& [node, part] : parts) {
+        if (node < 0) {
+          out.remaining[idx].insert(out.remaining[idx].end(), part.begin(), part.end());
+        } else {
+          byNode[node].emplace_back(idx, std::move(part));
+        }
       }
     }
+    for (const auto& [node, items] : byNode) {
+      const auto t0 = Clock::now();
+      const auto slice = sliceOf(node, out.i4Proven);
+      std::vector<Named> all;
+      for (const auto& item : items) all.insert(all.end(), item.second.begin(), item.second.end());
+      const bool allUnsat = unsat(slice, disjunction(ctx_, all));
+      const double shared = since(t0) / static_cast<double>(items.size());
+      for (const auto& [idx, part] : items) {
+        const auto t1 = Clock::now();
+        const bool partUnsat = allUnsat || unsat(slice, disjunction(ctx_, part));
+        if (!partUnsat) out.remaining[idx].insert(out.remaining[idx].end(), part.begin(), part.end());
+        if (partUnsat && idx == lemmaIndex) out.i4Proven[static_cast<std::size_t>(node)] = 1;
+        out.seconds[idx] += shared + since(t1);
+      }
+    }
+    return out;
   }
-  for (const auto& [node, items] : byNode) {
-    const auto t0 = Clock::now();
-    z3::context small;
-    z3::solver local(small, z3::solver::simple());
-    const auto move = [&](const z3::expr& e) { return z3::expr(small, Z3_translate(ctx, e, small)); };
-    for (const auto& e : enc.localBase(node, withContracts)) local.add(move(e));
-    const double setup = since(t0) / static_cast<double>(items.size());
-    for (const auto& [idx, part] : items) {
-      const auto t1 = Clock::now();
-      local.push();
-      local.add(move(disjunction(ctx, part)));
-      if (local.check() != z3::unsat) out.remaining[idx].insert(out.remaining[idx].end(), part.begin(), part.end());
-      local.pop();
-      out.seconds[idx] += setup + since(t1);
+
+  /// The slice of `node` (Encoding::sliceOf), in the small context.
+  std::vector<z3::expr> sliceOf(std::int32_t node, const std::vector<char>& i4Proven) {
+    const auto parent = enc_.s_[static_cast<std::size_t>(node)].parent;
+    std::vector<z3::expr> slice;
+    for (const auto& e : enc_.sliceOf(node, withContracts_, parent >= 0 && i4Proven[static_cast<std::size_t>(parent)])) {
+      slice.push_back(move(e));
+    }
+    return slice;
+  }
+
+  /// Is `query` (of the large context) unsatisfiable together with `slice`?
+  bool unsat(const std::vector<z3::expr>& slice, const z3::expr& query) {
+    z3::solver local(small_, z3::solver::simple());
+    for (const auto& e : slice) local.add(e);
+    local.add(move(query));
+    return local.check() == z3::unsat;
+  }
+
+ private:
+  z3::expr move(const z3::expr& e) { return z3::expr(small_, Z3_translate(ctx_, e, small_)); }
+
+  z3::context& ctx_;
+  const Encoding& enc_;
+  bool withContracts_;
+  z3::context small_;
+};
+
+/// The arbitrators whose subtree offers no candidate under the favourable inputs: their own
+/// lemma (Encoding::inertUnderFavourable) and those of every arbitrator below them proven.
+std::vector<char> inertNodes(const arb::GraphStructure& s, const std::vector<Named>& lemmas,
+                             const std::vector<Named>& unproven) {
+  std::vector<char> proven(s.size(), 0);
+  for (const auto& l : lemmas) proven[static_cast<std::size_t>(l.node)] = 1;
+  for (const auto& l : unproven) proven[static_cast<std::size_t>(l.node)] = 0;
+  std::vector<char> inert(s.size(), 0);
+  for (std::size_t i = s.size(); i-- > 0;) {  // reverse pre-order: options first
+    if (s[i].kind == arb::NodeKind::Behavior) continue;
+    inert[i] = proven[i];
+    for (const auto c : s[i].children) {
+      if (s[static_cast<std::size_t>(c)].kind != arb::NodeKind::Behavior) inert[i] = inert[i] && inert[static_cast<std::size_t>(c)];
     }
   }
-  return out;
+  return inert;
+}
+
+z3::expr mkAnd(z3::context& ctx, const std::vector<z3::expr>& items) {
+  z3::expr_vector v(ctx);
+  for (const auto& e : items) v.push_back(e);
+  return items.empty() ? ctx.bool_val(true) : z3::mk_and(v);
 }
 
 /// A row screened locally: holds if nothing remains, else the full encoding decides the rest.
@@ -917,15 +1134,13 @@ VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptio
   z3::set_param("smt.arith.solver", 2);
   z3::context ctx;
   Encoding enc(ctx, structure, options.mutation);
-  z3::solver solver(ctx);
   std::vector<z3::expr> base = enc.step;
   base.insert(base.end(), enc.invariant.begin(), enc.invariant.end());
   if (options.assumeContracts) base.insert(base.end(), enc.contracts.begin(), enc.contracts.end());
-  addAll(solver, base);
   report.encodeSeconds = since(t0);
   report.variables = enc.variableCount();
   report.assertions = enc.step.size() + enc.invariant.size() + enc.contracts.size();
-  Checker checker{ctx, enc, solver, base, options};
+  Checker checker{ctx, enc, base, options, {}};
 
   const auto row = [&](const char* id, const char* title) -> CheckResult& {
     report.results.push_back(CheckResult{id, title, CheckResult::Verdict::NotChecked, "smt", 0.0, {}, {}});
@@ -933,12 +1148,17 @@ VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptio
   };
 
   const auto fallback = fallbackOf(structure);
-  enum : std::size_t { kInv, kI1, kI2, kI3, kI4, kI5 };
-  const auto screened = screenLocally(
-      ctx, enc,
-      {enc.violationsInv(), enc.violationsI1(), fallback >= 0 ? enc.violationsI2Reach(fallback) : std::vector<Named>{},
-       enc.violationsI3(), enc.violationsI4(), enc.violationsI5()},
-      options.assumeContracts);
+  enum : std::size_t { kInv, kI1, kI2, kI3, kI4, kI5, kInert };
+  std::vector<std::vector<Named>> invariants{
+      enc.violationsInv(), enc.violationsI1(), fallback >= 0 ? enc.violationsI2Reach(fallback) : std::vector<Named>{},
+      enc.violationsI3(),  enc.violationsI4(), enc.violationsI5()};
+  LocalScreen local(ctx, enc, options.assumeContracts);
+  Screened screened{invariants, std::vector<double>(invariants.size(), 0.0), std::vector<char>(structure.size(), 0)};
+  if (options.localScreening) {
+    // The lemmas of the shadow check ride along with the invariants (Encoding::inertUnderFavourable).
+    invariants.push_back(fallback >= 0 ? enc.inertUnderFavourable(fallback) : std::vector<Named>{});
+    screened = local.screen(invariants, kI4);
+  }
   {
     auto& r = row("Inv", "structural invariant G1 is inductive");
     finish(checker, r, screened, kInv);
@@ -954,11 +1174,32 @@ VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptio
       finish(checker, r, screened, kI2);
       if (r.verdict == CheckResult::Verdict::Holds) {
         // Not shadowed: from every state satisfying Inv, the inputs most favourable to the
-        // fallback select it.
-        const std::string name = structure[static_cast<std::size_t>(fallback)].name;
-        checker.run(r, {{enc.minimalInputs(fallback) && !*enc.node(fallback).onNew,
-                         "with every other behavior as inactive as its contracts allow, the fallback '" + name +
-                             "' is not selected: it is shadowed"}});
+        // fallback select it. First on the root's slice, with the lemmas proven during the
+        // screening; if that does not settle it, on the whole encoding.
+        const auto t1 = Clock::now();
+        const z3::expr shadowed = enc.minimalInputs(fallback) && !*enc.node(fallback).onNew;
+        bool settled = false;
+        if (options.localScreening) {
+          const auto inert = inertNodes(structure, invariants[kInert], screened.remaining[kInert]);
+          std::vector<std::int32_t> leaves;
+          std::vector<z3::expr> lemmas;
+          for (const auto c : structure[0].children) {
+            if (structure[static_cast<std::size_t>(c)].kind == arb::NodeKind::Behavior) {
+              leaves.push_back(c);
+            } else if (inert[static_cast<std::size_t>(c)]) {
+              lemmas.push_back(!enc.offers(c));
+            }
+          }
+          lemmas.push_back(enc.favourableInputs(leaves, fallback));
+          lemmas.push_back(!*enc.node(fallback).onNew);
+          settled = local.unsat(local.sliceOf(0, screened.i4Proven), mkAnd(ctx, lemmas));
+        }
+        r.seconds += since(t1);
+        if (!settled) {
+          const std::string name = structure[static_cast<std::size_t>(fallback)].name;
+          checker.run(r, {{shadowed, "with every other behavior as inactive as its contracts allow, the fallback '" + name +
+                                         "' is not selected: it is shadowed"}});
+        }
       }
     }
   }
@@ -974,7 +1215,16 @@ VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptio
       r.verdict = CheckResult::Verdict::Violated;
       r.detail = "the root has no fallback";
     } else {
-      checker.run(r, {{*enc.node(fallback).onNew, "fallback selected"}}, true);
+      // First the idle tick with the inputs most favourable to the fallback: all of it fixed,
+      // so z3 answers by propagation. Only if that fails, any state and inputs.
+      const std::string name = structure[static_cast<std::size_t>(fallback)].name;
+      checker.run(r, {{enc.fix(enc.idleTick(fallback)) && *enc.node(fallback).onNew, "fallback selected"}}, true);
+      if (r.verdict == CheckResult::Verdict::Holds) {
+        r.detail = "'" + name + "' is selected in the first tick when every other behavior is as inactive as its contracts allow";
+      } else {
+        checker.run(r, {{*enc.node(fallback).onNew, "fallback selected"}}, true);
+        if (r.verdict == CheckResult::Verdict::Holds) r.detail = "'" + name + "' is selected in some tick";
+      }
       if (r.verdict == CheckResult::Verdict::Violated) {
         r.detail = "no state satisfying Inv and no inputs allowed by the contracts select '" +
                    structure[static_cast<std::size_t>(fallback)].name + "'";

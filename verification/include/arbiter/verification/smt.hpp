@@ -33,6 +33,9 @@ enum class Mutation : std::uint8_t {
   IgnoreCommitment,     ///< A3 without commitment: applicable = invocable
   IgnoreHysteresis,     ///< K3 without the hysteresis margin
   SequenceNoAdvance,    ///< Q3: a committed sequence never advances
+  SelectUnverified,     ///< A4: a candidate need not be accepted (breaks I1, I4)
+  NoHold,               ///< A4: nothing is held, committed or not (breaks I3)
+  PriorityEveryCandidate,  ///< P1: every candidate is selected, not the first (breaks Inv, I5)
 };
 
 struct EncodingOptions {
@@ -41,6 +44,10 @@ struct EncodingOptions {
   bool assumeContracts = true;
   /// Shrink counterexamples greedily.
   bool shrink = true;
+  /// Try each arbitrator's part of Inv, I1, I3-I5 on its slice first (docs/verification.md,
+  /// "Local queries"); false: every invariant is one query on the whole encoding (slower on
+  /// large graphs; the tests compare both).
+  bool localScreening = true;
 };
 
 /// One concrete tick: a state satisfying Inv, the inputs and the time.
