@@ -9,7 +9,8 @@
 //                   ok_i (its command was computed without throwing);
 //   per option o of a cost arbitrator: cost_o (Real) and costOk_o (the estimate is not NaN);
 //   per random arbitrator: pick_A (which admissible candidate the draws end on);
-//   the time t. State: rootInControl, active_A (Int, -1 = none), since_A (Real).
+//   the time t. State: rootInControl, active_A_k (one-hot Booleans, all false = none),
+//   since_A (Real).
 
 #include <cstdint>
 #include <optional>
