@@ -30,6 +30,11 @@ if(TARGET arbiter_verification)
   arbiter_cli_test(verify_spin_broken EXIT 1
     OUTPUT "I1_never_no_decision +VIOLATED.*replay.json.*verification FAILED"
     ARGS verify --engine spin --out ${out} ${graphs}/broken-no-safestop.json)
+  # A relative --out (the SPIN work folder is then relative too), and a trail through a random
+  # arbitrator whose replay must show the violation.
+  arbiter_cli_test(verify_spin_relative_out EXIT 1
+    OUTPUT "I2_fallback_when_all_else_fails +VIOLATED[^\n]*spin-relative-out/[^\n]*replay.json"
+    ARGS verify --engine spin --out spin-relative-out ${graphs}/broken-safestop-drawn.json)
   arbiter_cli_test(verify_all_agree EXIT 0 OUTPUT "I3 +holds +holds +agree.*all invariants hold"
     ARGS verify --engine all --out ${out} ${graphs}/paper-experiment.json)
   arbiter_cli_test(verify_spin_compositional EXIT 0

@@ -66,6 +66,15 @@ inline std::vector<ExampleGraph> exampleGraphs() {
         .addOption(fallbacks);
     out.push_back({"broken-safestop-nested.json", arb::describe(*root), {"I2"}, {"L001"}});
   }
+  {  // SafeStop drawn at random: Fallbacks = random{ComfortStop, SafeStop} may draw ComfortStop
+    auto fallbacks = std::make_shared<arb::RandomArbitrator<ex::ScriptedWorld, ex::ManeuverCommand>>("Fallbacks", 7);
+    fallbacks->addOption(ex::scripted("ComfortStop")).addOption(ex::safeStop());
+    auto root = std::make_shared<Priority>("AutomatedDriving");
+    root->addOption(ex::scripted("ParkNearGoal"), ex::kInterruptable)
+        .addOption(urbanDriving(), ex::kInterruptable)
+        .addOption(fallbacks);
+    out.push_back({"broken-safestop-drawn.json", arb::describe(*root), {"I2"}, {"L001"}});
+  }
   {  // a shadowed fallback: StandStill, a last resort, comes before SafeStop
     auto root = std::make_shared<Priority>("AutomatedDriving");
     root->addOption(ex::scripted("ParkNearGoal"), ex::kInterruptable)

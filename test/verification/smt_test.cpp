@@ -210,6 +210,43 @@ TEST(Smt, ShadowCheckRespectsTheFallbacksOwnContracts) {
   ASSERT_NE(i2, report.results.end());
   EXPECT_EQ(i2->verdict, Verdict::Violated) << i2->detail;
   EXPECT_NE(i2->detail.find("shadowed"), std::string::npos) << i2->detail;
+  // The kernel's run-time check must recognise the same favourable inputs.
+  ASSERT_TRUE(i2->counterexample);
+  const auto run = ver::runReplay(ver::replayOf(s, *i2));
+  ASSERT_EQ(run.size(), 1u);
+  bool shown = false;
+  for (const auto& v : run[0].violations) shown = shown || v.invariant == "I2";
+  EXPECT_TRUE(shown) << run[0].trace.summary.str();
+}
+
+}  // namespace
+
+namespace {
+
+// A counterexample through a random arbitrator fixes which option it selects, not its
+// generator; the replay must find a generator state under which the kernel draws the same.
+// With SafeStop nested under a random arbitrator, I2 fails when the draw ends on the other
+// option; for half of the seeds the recorded generator would draw SafeStop instead.
+TEST(Smt, CounterexamplesThroughRandomArbitratorsReplay) {
+  for (int seed = 1; seed <= 12; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const auto s = ver::parseGraph(R"({"format": "arbiter-graph", "version": 1, "root": {
+        "name": "Root", "kind": "priority", "options": [
+          {"name": "Draw", "kind": "random", "seed": )" + std::to_string(seed) + R"(, "options": [
+            {"name": "Cruise", "kind": "behavior", "weight": 1.0, "contracts": ["noThrow"]},
+            {"name": "SafeStop", "kind": "behavior", "weight": 1.0,
+             "contracts": ["alwaysInvocable", "trusted", "noThrow"]}]}]}})");
+    const auto report = ver::verifySmt(s);
+    const auto i2 = std::find_if(report.results.begin(), report.results.end(), [](const auto& r) { return r.id == "I2"; });
+    ASSERT_NE(i2, report.results.end());
+    ASSERT_EQ(i2->verdict, Verdict::Violated);
+    ASSERT_TRUE(i2->counterexample);
+    const auto run = ver::runReplay(ver::replayOf(s, *i2));
+    ASSERT_EQ(run.size(), 1u);
+    bool shown = false;
+    for (const auto& v : run[0].violations) shown = shown || v.invariant == "I2";
+    EXPECT_TRUE(shown) << "the kernel drew differently: " << run[0].trace.summary.str();
+  }
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include "arbiter/examples/paper_graphs.hpp"
 #include "arbiter/verification/promela.hpp"
+#include "arbiter/verification/replay.hpp"
 
 namespace arbiter::verification {
 namespace {
@@ -145,6 +146,28 @@ TEST_F(Spin, AWrongModelIsCaughtByTheKernel) {
   ASSERT_EQ(wrong.size(), 3u);
   for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(right[k].winner, kernel[k]) << "tick " << k;
   EXPECT_NE(wrong[1].winner, kernel[1]);
+}
+
+TEST_F(Spin, TrailsThroughRandomArbitratorsReplayInTheKernel) {
+  // SafeStop under a random arbitrator: SPIN's trail draws the other option; the replay must
+  // find generator states under which the kernel draws the same (seed 1 draws SafeStop first).
+  for (const std::uint64_t seed : {1u, 2u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    arb::GraphStructure s(4);
+    s[0] = {"Root", arb::NodeKind::Priority, -1, -1, 0, {1}, {}, 1.0, {}, 0.0, 0.0, 0};
+    s[1] = {"Draw", arb::NodeKind::Random, 0, 0, 1, {2, 3}, {}, 1.0, {}, 0.0, 0.0, seed};
+    s[2] = {"Cruise", arb::NodeKind::Behavior, 1, 0, 2, {}, {}, 1.0, {.noThrow = true}, 0.0, 0.0, 0};
+    s[3] = {"SafeStop", arb::NodeKind::Behavior, 1, 1, 2, {}, {}, 1.0, arb::Contracts::lastResort(), 0.0, 0.0, 0};
+    const auto v = verifyWithSpin(s, false, {workDir("drawn-" + std::to_string(seed)), 120, 18});
+    const auto& r = result(v, "I2_fallback_when_all_else_fails");
+    ASSERT_TRUE(r.violated);
+    const auto run = runReplay(replayOfTrail(s, r));
+    bool shown = false;
+    for (const auto& tick : run) {
+      for (const auto& violation : tick.violations) shown = shown || violation.invariant == "I2";
+    }
+    EXPECT_TRUE(shown) << "the kernel drew differently";
+  }
 }
 
 TEST(SpinOutput, MalformedLinesAreNamed) {

@@ -58,7 +58,9 @@ std::vector<RuntimeViolation> checkTick(const arb::GraphStructure& s, const arb:
                   (v.fault == arb::Fault::None) == s[i].contracts.noThrow;
       }
       const auto& f = inputs.nodes[static_cast<std::size_t>(fallback)];
-      minimal = minimal && f.invocation && f.commitment && f.accepted && f.fault == arb::Fault::None;
+      // The fallback as ready as its contracts allow: committed unless it never commits.
+      const bool commits = !s[static_cast<std::size_t>(fallback)].contracts.neverCommits;
+      minimal = minimal && f.invocation && f.commitment == commits && f.accepted && f.fault == arb::Fault::None;
       if (minimal) {
         out.push_back({"I2", "every behavior but the fallback is as inactive as its contracts allow, yet " +
                                  (t.selectedLeaf >= 0 ? name(t.selectedLeaf) : std::string("nothing")) +
@@ -135,6 +137,60 @@ std::vector<ReplayTickResult> runReplay(const ReplayFile& replay) {
     out.push_back(std::move(r));
   }
   return out;
+}
+
+bool matchRandomDraws(ReplayFile& replay, const std::vector<std::vector<std::int32_t>>& targets, int attempts) {
+  const auto& s = replay.structure;
+  const auto target = [&](std::size_t tick, std::size_t node) {
+    return tick < targets.size() && node < targets[tick].size() ? targets[tick][node] : -1;
+  };
+  std::vector<std::size_t> nodes;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i].kind != arb::NodeKind::Random) continue;
+    for (std::size_t t = 0; t < replay.ticks.size(); ++t) {
+      if (target(t, i) >= 0) {
+        nodes.push_back(i);
+        break;
+      }
+    }
+  }
+  if (nodes.empty()) return true;
+  arb::AbstractGraph graph(buildReplayGraph(s), arb::abstractVerifier());
+  const auto matches = [&](const arb::GraphState& state, std::size_t node) {
+    graph.restore(state);
+    for (std::size_t t = 0; t < replay.ticks.size(); ++t) {
+      auto inputs = replay.ticks[t].inputs;
+      inputs.nodes.resize(s.size());
+      (void)graph.tick(inputs, arb::Time{replay.ticks[t].time});
+      const auto& record = graph.trace().nodes[node];
+      const auto want = target(t, node);
+      if (want >= 0 && record.outcome != arb::Outcome::NotEvaluated && record.selectedOption != want) return false;
+    }
+    return true;
+  };
+  // Coordinate-wise: one arbitrator's generator at a time, until all match together (an
+  // arbitrator's draws depend on its own generator only, but whether it is evaluated, and among
+  // which candidates, can depend on the others).
+  auto state = replay.state;
+  for (int pass = 0; pass < 4; ++pass) {
+    bool allMatched = true;
+    for (const auto node : nodes) {
+      if (matches(state, node)) continue;
+      allMatched = false;
+      bool found = false;
+      for (int j = 0; j < attempts && !found; ++j) {
+        std::uint64_t candidate = static_cast<std::uint64_t>(j) * 0x9e3779b97f4a7c15ULL + node;
+        state.rng[node] = arb::splitmix64(candidate);
+        found = matches(state, node);
+      }
+      if (!found) return false;
+    }
+    if (allMatched) {
+      replay.state = state;
+      return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace arbiter::verification

@@ -20,6 +20,7 @@
 #include <z3++.h>
 
 #include "arbiter/verification/lint.hpp"
+#include "arbiter/verification/replay.hpp"
 
 namespace arbiter::verification {
 
@@ -734,6 +735,15 @@ class Encoding {
            *in.acc == ctx_.bool_val(v.accepted) && *in.ok == ctx_.bool_val(v.fault != arb::Fault::CommandThrows);
   }
 
+  /// Per node: the option a random arbitrator selects in `m`, -1 none or not random.
+  std::vector<std::int32_t> randomSelections(const z3::model& m) const {
+    std::vector<std::int32_t> out(s_.size(), -1);
+    for (std::size_t i = 0; i < s_.size(); ++i) {
+      if (s_[i].kind == arb::NodeKind::Random) out[i] = oneHot(m, nodes_[i].sel);
+    }
+    return out;
+  }
+
   /// The index of the true one of `b` in the model, -1 if none.
   static std::int32_t oneHot(const z3::model& m, const std::vector<z3::expr>& b) {
     for (std::size_t k = 0; k < b.size(); ++k) {
@@ -986,7 +996,11 @@ struct Checker {
     solver.push();
     solver.add(enc.fix(ce));
     solver.add(violation);
-    if (solver.check() == z3::sat) ce.detail = describeViolation(solver.get_model(), violations);
+    if (solver.check() == z3::sat) {
+      const auto model = solver.get_model();
+      ce.detail = describeViolation(model, violations);
+      ce.randomSelections = enc.randomSelections(model);
+    }
     solver.pop();
     result.verdict = CheckResult::Verdict::Violated;
     result.detail = ce.detail;
@@ -1332,6 +1346,9 @@ ReplayFile replayOf(const arb::GraphStructure& structure, const CheckResult& res
   r.ticks.push_back({ce.time, ce.inputs});
   r.invariant = result.id;
   r.description = result.id + " (" + result.title + ") violated: " + ce.detail;
+  if (!matchRandomDraws(r, {ce.randomSelections})) {
+    r.description += " (no generator state found under which the random arbitrators draw as in the counterexample)";
+  }
   return r;
 }
 

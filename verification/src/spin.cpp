@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "arbiter/verification/promela.hpp"
+#include "arbiter/verification/replay.hpp"
 
 namespace arbiter::verification {
 
@@ -26,7 +27,9 @@ std::string quote(const std::string& s) {
 }
 
 // Runs `command` in `dir` with a time limit; returns (exit code, combined output).
-std::pair<int, std::string> run(const std::string& dir, const std::string& command, int timeoutSeconds) {
+std::pair<int, std::string> run(const std::string& relativeDir, const std::string& command, int timeoutSeconds) {
+  // Absolute: the log is redirected to after the `cd`, where a relative path would not resolve.
+  const auto dir = fs::absolute(relativeDir).string();
   const auto log = (fs::path(dir) / "command.log").string();
   const std::string full = "cd " + quote(dir) + " && timeout " + std::to_string(timeoutSeconds) + " " + command +
                            " > " + quote(log) + " 2>&1";
@@ -216,6 +219,12 @@ ReplayFile replayOfTrail(const arb::GraphStructure& modelStructure, const SpinRe
   for (std::size_t k = 0; k < rows->size(); ++k) replay.ticks.push_back({static_cast<double>(k), (*rows)[k]});
   replay.invariant = result.invariant;
   replay.description = "SPIN trail of " + result.property + (first > 0 ? " (from the context's last drop on)" : "");
+  // The model draws freely; find generator states under which the kernel draws the same.
+  std::vector<std::vector<std::int32_t>> draws;
+  for (const auto& tick : ticks) draws.push_back(tick.selected);
+  if (!matchRandomDraws(replay, draws)) {
+    replay.description += " (no generator state found under which the random arbitrators draw as in the trail)";
+  }
   return replay;
 }
 

@@ -5,6 +5,7 @@
 // behavior option that is the behavior's own cost, as in arb::buildAbstract). Each tick is
 // then checked against I1-I5 at run time, from the kernel's own decision trace.
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -37,5 +38,12 @@ struct ReplayTickResult {
 
 /// Restores the replay's state (throws std::invalid_argument if it breaks G1) and runs every tick.
 std::vector<ReplayTickResult> runReplay(const ReplayFile& replay);
+
+/// A counterexample says which option each random arbitrator selects, not what its generator
+/// (R1) holds. Searches generator states for the replay's initial state under which the real
+/// kernel's random arbitrators select `targets[tick][node]` (-1: any) in every tick where
+/// they are evaluated, and stores the first it finds in `replay.state.rng`. Returns false,
+/// leaving the replay as it was, if no state is found within `attempts` per arbitrator.
+bool matchRandomDraws(ReplayFile& replay, const std::vector<std::vector<std::int32_t>>& targets, int attempts = 20000);
 
 }  // namespace arbiter::verification

@@ -57,6 +57,9 @@ struct Counterexample {
   arb::AbstractInputs inputs;  ///< behaviors: conditions, verdict, fault; cost options: cost
   double time = 0.0;
   std::vector<std::int32_t> randomPicks;  ///< per node: the pick of a random arbitrator, -1 otherwise
+  /// Per node: the option a random arbitrator selects in the model (held or drawn), -1 none or
+  /// not random; the replay searches a generator state under which the kernel does the same.
+  std::vector<std::int32_t> randomSelections;
   std::string detail;                     ///< which node and rule the violation concerns
 };
 
