@@ -170,6 +170,32 @@ TEST_F(Spin, TrailsThroughRandomArbitratorsReplayInTheKernel) {
   }
 }
 
+TEST_F(Spin, TrailsWithDwellTimesReplayInTheKernel) {
+  // A cost arbitrator with a dwell time (K4): the model lets the dwell run or expire freely;
+  // the replay must pick tick times under which the kernel's dwell clock agrees, tick by tick.
+  // (With ticks one second apart this run's tick 17 differed: the model's dwell had expired.)
+  auto s = experiment();
+  s[2].minDwell = 2.5;  // UrbanDriving
+  const auto ticks = simulate(toPromela(s), workDir("simulate-dwell"), 11);
+  ASSERT_GT(ticks.size(), 60u);
+  SpinResult trail;
+  trail.property = "simulation";
+  trail.trail.assign(ticks.begin(), ticks.begin() + 60);
+  const auto run = runReplay(replayOfTrail(s, trail));
+  ASSERT_EQ(run.size(), trail.trail.size());
+  std::size_t dwellDecisions = 0;  // ticks where the kernel consults UrbanDriving's dwell clock
+  for (std::size_t k = 0; k < run.size(); ++k) {
+    EXPECT_EQ(run[k].trace.selectedLeaf, trail.trail[k].winner) << "tick " << k;
+    const auto option = trail.trail[k].before.activeOption[2];
+    if (option < 0) continue;
+    const auto o = static_cast<std::size_t>(s[2].children[static_cast<std::size_t>(option)]);
+    const auto& in = trail.trail[k].inputs[o];
+    const bool heldByCommitment = !s[o].flags.interruptable() && in.commitment;
+    if (!heldByCommitment && (in.invocation || in.commitment)) ++dwellDecisions;
+  }
+  EXPECT_GT(dwellDecisions, 0u);
+}
+
 TEST(SpinOutput, MalformedLinesAreNamed) {
   const auto s = experiment();
   EXPECT_THROW(parseModelOutput("ARBITER tick=0;root=0;winner=x", s), std::invalid_argument);

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
@@ -202,6 +203,81 @@ SpinVerification verifyWithSpin(const arb::GraphStructure& structure, bool compo
   return out;
 }
 
+namespace {
+
+/// Tick times and initial `since` values under which the kernel's dwell clocks (K4) agree with
+/// the trail's free dwell choices: for a cost arbitrator with a dwell time d that is in
+/// control before tick k, the model held its option by the dwell (dw = 2), so t_k - since < d,
+/// or skipped the dwell although the option was applicable (the dwell had expired), so
+/// t_k - since >= d. `since` is the time of the tick that began the current activation, or a
+/// free initial value. Difference constraints, solved by Bellman-Ford; std::nullopt if none.
+struct Timing {
+  std::vector<double> times;
+  std::vector<double> since;  ///< per node, for the first tick's state
+};
+
+std::optional<Timing> dwellTiming(const std::vector<ModelTick>& ticks, const arb::GraphStructure& s) {
+  const auto m = ticks.size();
+  const auto n = s.size();
+  // Variables: t_0 .. t_{m-1}, then one initial since per node, then a virtual source.
+  const auto sinceVar = [&](std::size_t node) { return m + node; };
+  const auto source = m + n;
+  struct Edge {
+    std::size_t from, to;  // x_to - x_from <= weight
+    double weight;
+  };
+  std::vector<Edge> edges;
+  double smallest = 1.0;
+  for (const auto& info : s) {
+    if (info.kind == arb::NodeKind::Cost && info.minDwell > 0.0) smallest = std::min(smallest, info.minDwell);
+  }
+  const double gap = smallest / 16.0;        // between consecutive ticks
+  const double strict = smallest / 1024.0;   // for "<"
+  for (std::size_t k = 0; k + 1 < m; ++k) edges.push_back({k + 1, k, -gap});  // t_k - t_{k+1} <= -gap
+  for (std::size_t a = 0; a < n; ++a) {
+    const auto& info = s[a];
+    if (info.kind != arb::NodeKind::Cost || !(info.minDwell > 0.0)) continue;
+    const double d = info.minDwell;
+    edges.push_back({0, sinceVar(a), 0.0});  // since <= t_0
+    std::size_t start = sinceVar(a);         // the variable of the current activation's time
+    for (std::size_t k = 0; k < m; ++k) {
+      const auto option = ticks[k].before.activeOption[a];
+      if (option >= 0) {
+        const auto o = static_cast<std::size_t>(info.children[static_cast<std::size_t>(option)]);
+        const auto& in = ticks[k].inputs[o];
+        const bool heldByCommitment = !s[o].flags.interruptable() && in.commitment;
+        if (ticks[k].dwell[a]) {
+          edges.push_back({start, k, d - strict});  // t_k - since <= d - strict
+        } else if (!heldByCommitment && (in.invocation || in.commitment)) {
+          edges.push_back({k, start, -d});  // since - t_k <= -d
+        }
+      }
+      const auto after = k + 1 < m ? ticks[k + 1].before.activeOption[a] : option;
+      if (after >= 0 && after != option) start = k;  // G2: since moves to this tick's time
+    }
+  }
+  std::vector<double> x(source + 1, 0.0);
+  for (std::size_t v = 0; v < source; ++v) edges.push_back({source, v, 0.0});
+  bool changed = true;
+  for (std::size_t round = 0; round <= source && changed; ++round) {
+    changed = false;
+    for (const auto& e : edges) {
+      if (x[e.from] + e.weight < x[e.to] - 1e-12) {
+        x[e.to] = x[e.from] + e.weight;
+        changed = true;
+      }
+    }
+  }
+  if (changed) return std::nullopt;
+  const double origin = m > 0 ? x[0] : 0.0;
+  Timing out;
+  for (std::size_t k = 0; k < m; ++k) out.times.push_back(x[k] - origin);
+  for (std::size_t a = 0; a < n; ++a) out.since.push_back(x[sinceVar(a)] - origin);
+  return out;
+}
+
+}  // namespace
+
 ReplayFile replayOfTrail(const arb::GraphStructure& modelStructure, const SpinResult& result) {
   if (result.trail.empty()) throw std::runtime_error("replay: SPIN gave no trail for " + result.property);
   std::size_t first = 0;
@@ -216,7 +292,19 @@ ReplayFile replayOfTrail(const arb::GraphStructure& modelStructure, const SpinRe
   replay.state = initialState(modelStructure);
   replay.state.rootInControl = ticks.front().before.rootInControl;
   replay.state.activeOption = ticks.front().before.activeOption;
-  for (std::size_t k = 0; k < rows->size(); ++k) replay.ticks.push_back({static_cast<double>(k), (*rows)[k]});
+  bool dwell = false;
+  for (const auto& info : modelStructure) dwell = dwell || (info.kind == arb::NodeKind::Cost && info.minDwell > 0.0);
+  std::vector<double> times;
+  for (std::size_t k = 0; k < rows->size(); ++k) times.push_back(static_cast<double>(k));
+  if (dwell) {
+    const auto timing = dwellTiming(ticks, modelStructure);
+    if (!timing) throw std::runtime_error("replay: no tick times realize the dwell choices of this trail");
+    times = timing->times;
+    for (std::size_t a = 0; a < modelStructure.size(); ++a) {
+      if (replay.state.activeOption[a] >= 0) replay.state.activeSince[a] = timing->since[a];
+    }
+  }
+  for (std::size_t k = 0; k < rows->size(); ++k) replay.ticks.push_back({times[k], (*rows)[k]});
   replay.invariant = result.invariant;
   replay.description = "SPIN trail of " + result.property + (first > 0 ? " (from the context's last drop on)" : "");
   // The model draws freely; find generator states under which the kernel draws the same.
