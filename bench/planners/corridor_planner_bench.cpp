@@ -69,7 +69,7 @@ PlanResult timedPlan(CorridorPlanner& planner, const CorridorProblem& problem, S
 void BM_CorridorCold(benchmark::State& state) {
   const auto scenario = makeRoadScenario(curvedTwoLaneWithLeader());
   PlannerOptions options;
-  options.warm_start = false;
+  options.warmStart = false;
   CorridorPlanner planner({}, options);
   Samples samples;
   for (auto _ : state) {
@@ -106,7 +106,7 @@ void BM_CorridorWarm(benchmark::State& state) {
     advanceScenario(problem, EgoState{next.position, next.heading, next.speed, next.acceleration,
                                       next.curvature, next.time});
     last = timedPlan(planner, problem, samples);
-    if (!last.warm_started) {
+    if (!last.warmStarted) {
       state.SkipWithError("solve was not warm-started");
       break;
     }

@@ -146,19 +146,19 @@ CorridorNlp::CorridorNlp(NlpSetup setup) : setup_(std::move(setup)) {
       for (int j = 0; j < kTheta; ++j) {
         set(stateIndex(0, j), fixed[j], fixed[j], tag(kVarState + j, 0));
       }
-      set(stateIndex(0, kTheta), -veh.max_relative_heading - 1.0,
-          veh.max_relative_heading + 1.0, tag(kVarState + kTheta, 0));
+      set(stateIndex(0, kTheta), -veh.maxRelativeHeading - 1.0,
+          veh.maxRelativeHeading + 1.0, tag(kVarState + kTheta, 0));
       continue;
     }
     set(stateIndex(k, kS), -kInf, std::max(setup_.maxS, st.s), tag(kVarState + kS, k));
-    set(stateIndex(k, kV), 0.0, veh.max_speed, tag(kVarState + kV, k));
-    set(stateIndex(k, kA), veh.min_acceleration, veh.max_acceleration, tag(kVarState + kA, k));
-    set(stateIndex(k, kTheta), -veh.max_relative_heading, veh.max_relative_heading,
+    set(stateIndex(k, kV), 0.0, veh.maxSpeed, tag(kVarState + kV, k));
+    set(stateIndex(k, kA), veh.minAcceleration, veh.maxAcceleration, tag(kVarState + kA, k));
+    set(stateIndex(k, kTheta), -veh.maxRelativeHeading, veh.maxRelativeHeading,
         tag(kVarState + kTheta, k));
   }
   for (int k = 0; k < N_; ++k) {
-    set(controlIndex(k, 0), -veh.max_jerk, veh.max_jerk, tag(kVarControl, k));
-    set(controlIndex(k, 1), -veh.max_lateral_jerk, veh.max_lateral_jerk, tag(kVarControl + 1, k));
+    set(controlIndex(k, 0), -veh.maxJerk, veh.maxJerk, tag(kVarControl, k));
+    set(controlIndex(k, 1), -veh.maxLateralJerk, veh.maxLateralJerk, tag(kVarControl + 1, k));
   }
   for (int l = 0; l < leaders_; ++l) {
     for (int k = 1; k <= N_; ++k) {
@@ -189,7 +189,7 @@ int CorridorNlp::hessianIndex(int a, int b) const {
 
 template <class Sink>
 void CorridorNlp::constraints(const double* x, Sink& out) const {
-  const double dt = setup_.options.step_time;
+  const double dt = setup_.options.stepTime;
   const double dt2 = dt * dt / 2.0;
   const double dt3 = dt * dt * dt / 6.0;
   const auto& veh = setup_.vehicle;
@@ -222,14 +222,14 @@ void CorridorNlp::constraints(const double* x, Sink& out) const {
 
   const auto& grid = *setup_.grid;
   const double r = setup_.circleRadius;
-  const double kmax = veh.max_curvature;
-  const double alatMax = veh.max_lateral_acceleration;
-  const double tau = setup_.options.time_gap;
-  const double front = 0.5 * veh.length + setup_.options.standstill_distance;
+  const double kmax = veh.maxCurvature;
+  const double alatMax = veh.maxLateralAcceleration;
+  const double tau = setup_.options.timeGap;
+  const double front = 0.5 * veh.length + setup_.options.standstillDistance;
   // Terminal stop: the horizon must not end in a state that cannot stop before the stop bound
   // (stop objects, end of corridor) with the stop deceleration b: 2 b (maxS - s_N) - v_N^2 >= 0.
   {
-    const double b = setup_.options.stop_deceleration;
+    const double b = setup_.options.stopDeceleration;
     const int is = stateIndex(N_, kS), iv = stateIndex(N_, kV);
     const double maxS = std::max(setup_.maxS, setup_.start.s);
     out.begin(kRowTerminalStop, N_, 2.0 * b * (maxS - x[is]) - x[iv] * x[iv], 0, kInf);
@@ -327,20 +327,20 @@ void CorridorNlp::constraints(const double* x, Sink& out) const {
 template <class Sink>
 void CorridorNlp::cost(const double* x, Sink& out) const {
   const auto& o = setup_.options;
-  const double dt = o.step_time;
+  const double dt = o.stepTime;
   for (int k = 0; k < N_; ++k) {
     const int ij = controlIndex(k, 0), ijd = controlIndex(k, 1);
-    out.add(dt * (o.weight_jerk * x[ij] * x[ij] + o.weight_lateral_jerk * x[ijd] * x[ijd]));
-    out.grad(ij, 2.0 * dt * o.weight_jerk * x[ij]);
-    out.grad(ijd, 2.0 * dt * o.weight_lateral_jerk * x[ijd]);
-    out.hess(ij, ij, 2.0 * dt * o.weight_jerk);
-    out.hess(ijd, ijd, 2.0 * dt * o.weight_lateral_jerk);
+    out.add(dt * (o.weightJerk * x[ij] * x[ij] + o.weightLateralJerk * x[ijd] * x[ijd]));
+    out.grad(ij, 2.0 * dt * o.weightJerk * x[ij]);
+    out.grad(ijd, 2.0 * dt * o.weightLateralJerk * x[ijd]);
+    out.hess(ij, ij, 2.0 * dt * o.weightJerk);
+    out.hess(ijd, ijd, 2.0 * dt * o.weightLateralJerk);
   }
   // Terminal lateral rest: without it the plan "straightens" its end in curves (the return
   // lies beyond the horizon), drifting outwards against the bound in every replan.
   {
     const int idd = stateIndex(N_, kDD), iddd = stateIndex(N_, kDDD);
-    const double w = o.weight_terminal_lateral;
+    const double w = o.weightTerminalLateral;
     out.add(w * (x[idd] * x[idd] + x[iddd] * x[iddd]));
     out.grad(idd, 2.0 * w * x[idd]);
     out.grad(iddd, 2.0 * w * x[iddd]);
@@ -356,7 +356,7 @@ void CorridorNlp::cost(const double* x, Sink& out) const {
     // Speed objective (v - vref(s))^2.
     const SplineValue vr = grid.speedObjective()(s);
     const double e = v - vr.f;
-    const double ws = dt * o.weight_speed;
+    const double ws = dt * o.weightSpeed;
     out.add(ws * e * e);
     out.grad(iv, 2.0 * ws * e);
     out.grad(is, -2.0 * ws * e * vr.df);
@@ -365,13 +365,13 @@ void CorridorNlp::cost(const double* x, Sink& out) const {
     out.hess(is, is, 2.0 * ws * (vr.df * vr.df - e * vr.ddf));
 
     // Acceleration (comfort; also damps the overshoot of the speed objective).
-    const double wa = dt * o.weight_acceleration;
+    const double wa = dt * o.weightAcceleration;
     out.add(wa * a * a);
     out.grad(ia, 2.0 * wa * a);
     out.hess(ia, ia, 2.0 * wa);
 
     // Deviation from the reference line.
-    const double wd = dt * o.weight_offset;
+    const double wd = dt * o.weightOffset;
     out.add(wd * d * d);
     out.grad(id, 2.0 * wd * d);
     out.hess(id, id, 2.0 * wd);
@@ -382,7 +382,7 @@ void CorridorNlp::cost(const double* x, Sink& out) const {
     const double A = v * v * kap.f + ddd - th * a;
     const int idx[5] = {is, iv, ia, iddd, ith};
     const double gA[5] = {v * v * kap.df, 2.0 * v * kap.f, -th, 1.0, -a};
-    const double wl = dt * o.weight_lateral_acceleration;
+    const double wl = dt * o.weightLateralAcceleration;
     out.add(wl * A * A);
     for (int i = 0; i < 5; ++i) {
       out.grad(idx[i], 2.0 * wl * A * gA[i]);
@@ -398,7 +398,7 @@ void CorridorNlp::cost(const double* x, Sink& out) const {
     // Time gap shortfall: linear plus quadratic, so it stays zero unless needed.
     for (int lead = 0; lead < leaders_; ++lead) {
       const int isl = slackIndex(lead, k);
-      const double w = dt * o.weight_gap_slack;
+      const double w = dt * o.weightGapSlack;
       out.add(w * (x[isl] + x[isl] * x[isl]));
       out.grad(isl, w * (1.0 + 2.0 * x[isl]));
       out.hess(isl, isl, 2.0 * w);
@@ -410,15 +410,15 @@ std::vector<double> CorridorNlp::heuristicGuess() const {
   const auto& veh = setup_.vehicle;
   const auto& o = setup_.options;
   const auto& grid = *setup_.grid;
-  const double dt = o.step_time;
+  const double dt = o.stepTime;
   std::vector<double> x(static_cast<std::size_t>(n_), 0.0);
   const auto& st = setup_.start;
   double s = st.s, v = st.v, a = st.a, d = st.d, dd = st.dd, ddd = st.ddd;
   const double comfort = 2.0;  // m/s^2 of the heuristic's anticipatory braking
-  const double front = 0.5 * veh.length + o.standstill_distance;
+  const double front = 0.5 * veh.length + o.standstillDistance;
   // Stay strictly inside the bounds, so the start is feasible for the bounds of the NLP.
-  const double jmax = 0.9 * veh.max_jerk, jdmax = 0.9 * veh.max_lateral_jerk;
-  const double amax = 0.9 * veh.max_acceleration, amin = 0.9 * veh.min_acceleration;
+  const double jmax = 0.9 * veh.maxJerk, jdmax = 0.9 * veh.maxLateralJerk;
+  const double amax = 0.9 * veh.maxAcceleration, amin = 0.9 * veh.minAcceleration;
   for (int k = 0; k <= N_; ++k) {
     const double th = v > 0.3 ? dd / v : 0.0;
     const double values[] = {s, v, a, d, dd, ddd, th};
@@ -443,7 +443,7 @@ std::vector<double> CorridorNlp::heuristicGuess() const {
       const double vl = std::max(0.0, (r1 - r0) / dt);
       const double gap = r0 - s - front;
       // Classic ACC law on the time-gap error, plus kinematic braking when closing in.
-      double acc = 0.15 * (gap - o.time_gap * v) + 0.6 * (vl - v);
+      double acc = 0.15 * (gap - o.timeGap * v) + 0.6 * (vl - v);
       if (v > vl && gap > 0.1) {
         acc = std::min(acc, -(v * v - vl * vl) / (2.0 * gap));
       }
@@ -478,16 +478,16 @@ std::vector<double> CorridorNlp::heuristicGuess() const {
       const double vk = x[static_cast<std::size_t>(stateIndex(k, kV))];
       const double rear = setup_.leaderRear[static_cast<std::size_t>(lead)]
                                            [static_cast<std::size_t>(k)];
-      const double shortfall = front + o.time_gap * vk - (rear - sk);
+      const double shortfall = front + o.timeGap * vk - (rear - sk);
       x[static_cast<std::size_t>(slackIndex(lead, k))] =
-          std::clamp(shortfall, 0.0, o.time_gap * std::max(vk, 0.0));
+          std::clamp(shortfall, 0.0, o.timeGap * std::max(vk, 0.0));
     }
   }
   return x;
 }
 
 void CorridorNlp::rollout(std::vector<double>& x, int tailFrom) const {
-  const double dt = setup_.options.step_time;
+  const double dt = setup_.options.stepTime;
   const auto& st = setup_.start;
   const auto& veh = setup_.vehicle;
   double s = st.s, v = st.v, a = st.a, d = st.d, dd = st.dd, ddd = st.ddd;
@@ -500,7 +500,7 @@ void CorridorNlp::rollout(std::vector<double>& x, int tailFrom) const {
     at(stateIndex(k, kDD)) = dd;
     at(stateIndex(k, kDDD)) = ddd;
     if (v > 0.3) {
-      at(stateIndex(k, kTheta)) = std::clamp(dd / v, -veh.max_relative_heading, veh.max_relative_heading);
+      at(stateIndex(k, kTheta)) = std::clamp(dd / v, -veh.maxRelativeHeading, veh.maxRelativeHeading);
     }
     if (k == N_) {
       break;
@@ -511,11 +511,11 @@ void CorridorNlp::rollout(std::vector<double>& x, int tailFrom) const {
       at(controlIndex(k, 1)) = (-0.64 * d - 1.6 * dd - ddd) / (3.0 * dt);
     }
     double& js = at(controlIndex(k, 0));
-    js = std::clamp(js, -veh.max_jerk, veh.max_jerk);
+    js = std::clamp(js, -veh.maxJerk, veh.maxJerk);
     if (v + a * dt + js * dt * dt / 2.0 < 0.0) {
-      js = std::clamp(-2.0 * (v + a * dt) / (dt * dt), -veh.max_jerk, veh.max_jerk);
+      js = std::clamp(-2.0 * (v + a * dt) / (dt * dt), -veh.maxJerk, veh.maxJerk);
     }
-    const double jd = std::clamp(at(controlIndex(k, 1)), -veh.max_lateral_jerk, veh.max_lateral_jerk);
+    const double jd = std::clamp(at(controlIndex(k, 1)), -veh.maxLateralJerk, veh.maxLateralJerk);
     at(controlIndex(k, 1)) = jd;
     s += v * dt + a * dt * dt / 2.0 + js * dt * dt * dt / 6.0;
     v += a * dt + js * dt * dt / 2.0;

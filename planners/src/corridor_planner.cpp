@@ -110,30 +110,30 @@ struct CorridorPlanner::Impl {
     opts->SetIntegerValue("mumps_mem_percent", 20);
     opts->SetStringValue("hessian_approximation", "exact");
     opts->SetStringValue("sb", "yes");
-    opts->SetIntegerValue("print_level", options.print_level);
+    opts->SetIntegerValue("print_level", options.printLevel);
     // Optimality (overall error and complementarity) to 3e-3, feasibility to 1e-4: an interior
     // point stops strictly inside active inequalities, so the looser optimality only costs a
     // little optimality, never safety; warm starts need 2.5 iterations instead of 4.7.
     opts->SetNumericValue("tol", options.tolerance);
     opts->SetNumericValue("compl_inf_tol", options.tolerance);
-    opts->SetNumericValue("constr_viol_tol", options.constraint_tolerance);
+    opts->SetNumericValue("constr_viol_tol", options.constraintTolerance);
     opts->SetNumericValue("acceptable_tol", 1e-3);
-    opts->SetIntegerValue("max_iter", options.max_iterations);
-    opts->SetNumericValue("max_cpu_time", options.max_cpu_time);
+    opts->SetIntegerValue("max_iter", options.maxIterations);
+    opts->SetNumericValue("max_cpu_time", options.maxCpuTime);
     // Monotone Fiacco-McCormick: 11 iterations on the benchmark problem against 18 adaptive.
     opts->SetStringValue("mu_strategy", "monotone");
-    if (!options.ipopt_output_file.empty()) {
+    if (!options.ipoptOutputFile.empty()) {
       // output_file is only read by Initialize(), so open the file explicitly.
-      app->OpenOutputFile(options.ipopt_output_file,
-                          static_cast<Ipopt::EJournalLevel>(options.ipopt_output_file_level));
+      app->OpenOutputFile(options.ipoptOutputFile,
+                          static_cast<Ipopt::EJournalLevel>(options.ipoptOutputFileLevel));
     }
-    for (const auto& [name, value] : options.ipopt_string_options) {
+    for (const auto& [name, value] : options.ipoptStringOptions) {
       opts->SetStringValue(name, value);
     }
-    for (const auto& [name, value] : options.ipopt_numeric_options) {
+    for (const auto& [name, value] : options.ipoptNumericOptions) {
       opts->SetNumericValue(name, value);
     }
-    for (const auto& [name, value] : options.ipopt_integer_options) {
+    for (const auto& [name, value] : options.ipoptIntegerOptions) {
       opts->SetIntegerValue(name, value);
     }
   }
@@ -145,7 +145,7 @@ struct CorridorPlanner::Impl {
     if (!previous || previous->steps != nlp.steps()) {
       return std::nullopt;
     }
-    const double dt = options.step_time;
+    const double dt = options.stepTime;
     const auto shift = static_cast<int>(std::lround((now - previous->time) / dt));
     const int N = nlp.steps();
     if (shift < 0 || shift > N / 2) {
@@ -215,7 +215,7 @@ struct CorridorPlanner::Impl {
       const double kappa = grid.curvature().value(s);
       const double scale = 1.0 - kappa * d;
       TrajectoryPoint p;
-      p.time = t0 + options.step_time * static_cast<double>(k);
+      p.time = t0 + options.stepTime * static_cast<double>(k);
       p.position = grid.toCartesian(s, d);
       p.heading = grid.heading(s) + std::atan2(th, scale);
       p.heading = std::remainder(p.heading, 2.0 * std::numbers::pi);
@@ -259,12 +259,12 @@ struct CorridorPlanner::Impl {
       start.ddd = 0.0;
     }
     const double halfLength = 0.5 * vehicle.length;
-    const int n = std::max(1, vehicle.covering_circles);
+    const int n = std::max(1, vehicle.coveringCircles);
     const double segment = vehicle.length / n;
     for (int c = 0; c < n; ++c) {
       setup.circleOffsets.push_back(-halfLength + segment * (c + 0.5));
     }
-    setup.circleRadius = std::hypot(0.5 * segment, 0.5 * vehicle.width) + options.footprint_margin;
+    setup.circleRadius = std::hypot(0.5 * segment, 0.5 * vehicle.width) + options.footprintMargin;
 
     // Stop objects and the corridor's end bound s from above (for steps >= 1). A stop line
     // already behind the ego's front has been passed and is ignored.
@@ -274,13 +274,13 @@ struct CorridorPlanner::Impl {
       if (sStop < start.s + halfLength) {
         continue;
       }
-      setup.maxS = std::min(setup.maxS, std::max(start.s, sStop - options.stop_margin - halfLength));
+      setup.maxS = std::min(setup.maxS, std::max(start.s, sStop - options.stopMargin - halfLength));
     }
-    grid->capSpeedBefore(setup.maxS, 0.5 * options.stop_deceleration);
+    grid->capSpeedBefore(setup.maxS, 0.5 * options.stopDeceleration);
     for (const auto& leader : problem.leaders) {
       std::vector<double> rear;
       for (int k = 0; k <= options.steps; ++k) {
-        rear.push_back(leaderRearAt(*grid, leader, options.step_time * k));
+        rear.push_back(leaderRearAt(*grid, leader, options.stepTime * k));
       }
       if (rear.front() < start.s) {
         continue;  // not ahead of the ego: not a leader to follow
@@ -291,7 +291,7 @@ struct CorridorPlanner::Impl {
     Ipopt::SmartPtr<CorridorNlp> nlp = new CorridorNlp(std::move(setup));
     auto opts = app->Options();
     std::optional<std::pair<std::vector<double>, NlpPoint>> warm;
-    if (options.warm_start) {
+    if (options.warmStart) {
       warm = shiftedGuess(*nlp, nlp->setup().start, problem.ego.time);
     }
 
@@ -302,9 +302,9 @@ struct CorridorPlanner::Impl {
         // Keep the previous point and multipliers close to where they were (the defaults push
         // them 1e-2 inside), start at a small barrier parameter: on the benchmark problem this
         // needs 3-6 iterations against 11 cold.
-        opts->SetNumericValue("warm_start_bound_push", options.warm_start_push);
-        opts->SetNumericValue("warm_start_mult_bound_push", options.warm_start_push);
-        opts->SetNumericValue("mu_init", options.warm_start_mu);
+        opts->SetNumericValue("warm_start_bound_push", options.warmStartPush);
+        opts->SetNumericValue("warm_start_mult_bound_push", options.warmStartPush);
+        opts->SetNumericValue("mu_init", options.warmStartMu);
       } else {
         nlp->setInitialPoint({}, std::nullopt);
         opts->SetStringValue("warm_start_init_point", "no");
@@ -312,9 +312,9 @@ struct CorridorPlanner::Impl {
       }
       nlp->finalized = false;
       const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
-      result.ipopt_status = static_cast<int>(status);
-      result.ipopt_status_name = statusName(status);
-      result.warm_started = useWarm;
+      result.ipoptStatus = static_cast<int>(status);
+      result.ipoptStatusName = statusName(status);
+      result.warmStarted = useWarm;
       // Statistics() is null when Ipopt aborts before iterating (PITFALLS.md).
       const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics();
       result.iterations += IsValid(stats) ? stats->IterationCount() : 0;
@@ -331,9 +331,9 @@ struct CorridorPlanner::Impl {
     }
     if (!succeeded(status) || !nlp->finalized) {
       result.status = PlanStatus::kSolverFailed;
-      result.message = "Ipopt: " + result.ipopt_status_name;
+      result.message = "Ipopt: " + result.ipoptStatusName;
       if (nlp->finalized) {
-        result.max_constraint_violation = nlp->maxViolation(nlp->solution.x);
+        result.maxConstraintViolation = nlp->maxViolation(nlp->solution.x);
         const auto worst = nlp->worstRows(nlp->solution.x, 1);
         if (!worst.empty()) {
           result.message += "; most violated: " + CorridorNlp::rowName(worst.front().first) +
@@ -345,13 +345,13 @@ struct CorridorPlanner::Impl {
     }
     const auto& x = nlp->solution.x;
     result.cost = nlp->solutionCost;
-    result.max_constraint_violation = nlp->maxViolation(x);
+    result.maxConstraintViolation = nlp->maxViolation(x);
     // Ipopt's tolerances are relative to its scaling; insist on an absolute bound too.
     constexpr double kMaxViolation = 1e-3;
-    if (result.max_constraint_violation > kMaxViolation) {
+    if (result.maxConstraintViolation > kMaxViolation) {
       result.status = PlanStatus::kConstraintViolated;
       result.message = "solution violates a constraint by " +
-                       std::to_string(result.max_constraint_violation);
+                       std::to_string(result.maxConstraintViolation);
       previous.reset();
       return result;
     }

@@ -55,7 +55,7 @@ std::vector<EvasiveCandidate> evasiveCandidates(const EgoState& ego,
                                                 const VehicleParameters& vehicle,
                                                 const EvasiveOptions& options) {
   const detail::LanePath lane(ego, path);
-  const double dt = options.step_time > 0.0 ? options.step_time : 0.1;
+  const double dt = options.stepTime > 0.0 ? options.stepTime : 0.1;
   const int steps = std::max(1, static_cast<int>(std::lround(options.horizon / dt)));
   std::vector<geometry::PredictedObject> predicted;
   for (std::size_t i = 0; i < objects.size(); ++i) {
@@ -70,7 +70,7 @@ std::vector<EvasiveCandidate> evasiveCandidates(const EgoState& ego,
     for (const double duration : options.durations) {
       for (const double decel : options.decelerations) {
         EvasiveCandidate c;
-        c.lateral_offset = offset;
+        c.lateralOffset = offset;
         c.duration = duration;
         c.deceleration = decel;
         const Quintic q{offset, std::max(duration, dt)};
@@ -92,16 +92,16 @@ std::vector<EvasiveCandidate> evasiveCandidates(const EgoState& ego,
           c.trajectory.points.push_back(p);
         }
         auto& pts = c.trajectory.points;
-        c.within_limits = true;
+        c.withinLimits = true;
         for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
           const double ds = (pts[k + 1].position - pts[k].position).norm();
           if (ds > 1e-3) {
             pts[k].curvature = std::remainder(pts[k + 1].heading - pts[k].heading, 2.0 * std::numbers::pi) / ds;
           }
           const double alat = pts[k].speed * pts[k].speed * std::abs(pts[k].curvature);
-          c.max_lateral_acceleration = std::max(c.max_lateral_acceleration, alat);
-          if (alat > options.max_lateral_acceleration || std::abs(pts[k].curvature) > vehicle.max_curvature) {
-            c.within_limits = false;
+          c.maxLateralAcceleration = std::max(c.maxLateralAcceleration, alat);
+          if (alat > options.maxLateralAcceleration || std::abs(pts[k].curvature) > vehicle.maxCurvature) {
+            c.withinLimits = false;
           }
         }
         std::vector<geometry::TimedPose> poses;
@@ -110,14 +110,14 @@ std::vector<EvasiveCandidate> evasiveCandidates(const EgoState& ego,
           poses.push_back({p.time, {{p.position.x(), p.position.y()}, p.heading}, p.speed});
         }
         const geometry::CollisionReport report = checker.check(shape, poses, predicted);
-        c.collision_free = !report.collision;
-        c.collision_time = report.firstCollisionTime;
+        c.collisionFree = !report.collision;
+        c.collisionTime = report.firstCollisionTime;
         if (report.firstCollisionObject) {
-          c.collision_object = objects[static_cast<std::size_t>(*report.firstCollisionObject)].id;
+          c.collisionObject = objects[static_cast<std::size_t>(*report.firstCollisionObject)].id;
         }
-        c.min_distance = report.minDistance;
+        c.minDistance = report.minDistance;
         if (report.minDistanceObject) {
-          c.closest_object = objects[static_cast<std::size_t>(*report.minDistanceObject)].id;
+          c.closestObject = objects[static_cast<std::size_t>(*report.minDistanceObject)].id;
         }
         out.push_back(std::move(c));
       }
@@ -130,14 +130,14 @@ std::optional<std::size_t> bestEvasiveCandidate(const std::vector<EvasiveCandida
   std::optional<std::size_t> best;
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     const auto& c = candidates[i];
-    if (!c.collision_free || !c.within_limits) continue;
+    if (!c.collisionFree || !c.withinLimits) continue;
     if (!best) {
       best = i;
       continue;
     }
     const auto& b = candidates[*best];
     const auto key = [](const EvasiveCandidate& e) {
-      return std::make_tuple(-e.min_distance, std::abs(e.lateral_offset), e.duration);
+      return std::make_tuple(-e.minDistance, std::abs(e.lateralOffset), e.duration);
     };
     if (key(c) < key(b)) best = i;
   }

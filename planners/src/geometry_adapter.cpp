@@ -15,14 +15,14 @@ std::vector<Eigen::Vector2d> toPoints(const geometry::Polyline& line) {
 
 CorridorProblem toCorridorProblem(const geometry::Corridor& corridor, const EgoState& ego) {
   CorridorProblem problem;
-  problem.left_bound = toPoints(corridor.left);
-  problem.right_bound = toPoints(corridor.right);
+  problem.leftBound = toPoints(corridor.left);
+  problem.rightBound = toPoints(corridor.right);
   problem.reference = toPoints(corridor.reference);
-  problem.speed_objective = corridor.speedLimits;
+  problem.speedObjective = corridor.speedLimits;
   // A corridor without per-vertex limits still plans (at the limit of its first lanelet).
-  if (problem.speed_objective.size() != problem.reference.size()) {
+  if (problem.speedObjective.size() != problem.reference.size()) {
     const double limit = problem.reference.empty() ? 0.0 : corridor.speedLimitAt(0.0);
-    problem.speed_objective.assign(problem.reference.size(), limit);
+    problem.speedObjective.assign(problem.reference.size(), limit);
   }
   problem.ego = ego;
   return problem;

@@ -73,30 +73,30 @@ double interpolate(const std::vector<double>& lengths, const std::vector<double>
 }  // namespace
 
 ReferenceGrid::ReferenceGrid(const CorridorProblem& problem, const PlannerOptions& options)
-    : h_(options.grid_spacing) {
-  if (problem.reference.size() < 2 || problem.left_bound.size() < 2 ||
-      problem.right_bound.size() < 2) {
+    : h_(options.gridSpacing) {
+  if (problem.reference.size() < 2 || problem.leftBound.size() < 2 ||
+      problem.rightBound.size() < 2) {
     throw std::invalid_argument("corridor needs at least two vertices per bound and reference");
   }
-  if (problem.speed_objective.size() != problem.reference.size()) {
-    throw std::invalid_argument("speed_objective needs one value per reference vertex");
+  if (problem.speedObjective.size() != problem.reference.size()) {
+    throw std::invalid_argument("speedObjective needs one value per reference vertex");
   }
   if (!(h_ > 0.0)) {
-    throw std::invalid_argument("grid_spacing must be positive");
+    throw std::invalid_argument("gridSpacing must be positive");
   }
   // Drop duplicate vertices but keep the speed objective aligned with what remains.
   std::vector<double> objective;
   for (std::size_t i = 0; i < problem.reference.size(); ++i) {
     if (reference_.empty() || (problem.reference[i] - reference_.back()).norm() > 1e-6) {
       reference_.push_back(problem.reference[i]);
-      objective.push_back(problem.speed_objective[i]);
+      objective.push_back(problem.speedObjective[i]);
     }
   }
   if (reference_.size() < 2) {
     throw std::invalid_argument("reference line has zero length");
   }
-  const Points left = withoutDuplicates(problem.left_bound);
-  const Points right = withoutDuplicates(problem.right_bound);
+  const Points left = withoutDuplicates(problem.leftBound);
+  const Points right = withoutDuplicates(problem.rightBound);
   if (left.size() < 2 || right.size() < 2) {
     throw std::invalid_argument("a corridor bound has zero length");
   }
@@ -113,11 +113,11 @@ ReferenceGrid::ReferenceGrid(const CorridorProblem& problem, const PlannerOption
   // Polylines from maps have a kink at every vertex; positions interpolated on them would give
   // the trajectory a curvature spike at each vertex, and a box filter leaves a ripple at the
   // vertex spacing whose curvature is still tens of percent. The planner's frame is therefore
-  // the polyline smoothed with a Gaussian (sigma = frame_smoothing; it damps a 2 m vertex
+  // the polyline smoothed with a Gaussian (sigma = frameSmoothing; it damps a 2 m vertex
   // ripple by 1e-8 at sigma 2 m and moves a curve of radius R inwards by sigma^2 / (2 R)),
   // splined, with headings and curvature taken from that curve. The bounds are measured in
   // this frame, so the shift does not loosen any constraint.
-  const double sigma = std::max(options.frame_smoothing, 0.0);
+  const double sigma = std::max(options.frameSmoothing, 0.0);
   constexpr double kFine = 0.25;  // m, sampling of the polyline for the convolution
   const int reach = static_cast<int>(std::ceil(3.0 * sigma / kFine));
   std::vector<double> weights;
@@ -220,7 +220,7 @@ ReferenceGrid::ReferenceGrid(const CorridorProblem& problem, const PlannerOption
     // objectives (speed limit, curvature)"); the hard limit is a constraint of the NLP.
     const double k = std::abs(curvature[i]);
     if (k > 1e-6) {
-      v = std::min(v, std::sqrt(options.comfort_lateral_acceleration / k));
+      v = std::min(v, std::sqrt(options.comfortLateralAcceleration / k));
     }
     speed[i] = v;
   }

@@ -13,14 +13,14 @@ struct Pose {
 };
 
 Pose centreAt(const RoadScenarioOptions& o, double s) {
-  if (s <= o.lead_in || o.radius <= 0.0) {
+  if (s <= o.leadIn || o.radius <= 0.0) {
     return {{s, 0.0}, 0.0};
   }
-  const double u = std::min(s - o.lead_in, o.arc_length);
+  const double u = std::min(s - o.leadIn, o.arcLength);
   const double phi = u / o.radius;
-  Pose pose{{o.lead_in + o.radius * std::sin(phi), o.radius * (1.0 - std::cos(phi))}, phi};
-  if (s > o.lead_in + o.arc_length) {
-    const double w = s - o.lead_in - o.arc_length;
+  Pose pose{{o.leadIn + o.radius * std::sin(phi), o.radius * (1.0 - std::cos(phi))}, phi};
+  if (s > o.leadIn + o.arcLength) {
+    const double w = s - o.leadIn - o.arcLength;
     pose.p += w * Eigen::Vector2d(std::cos(phi), std::sin(phi));
   }
   return pose;
@@ -36,46 +36,46 @@ Eigen::Vector2d offsetAt(const RoadScenarioOptions& o, double s, double d) {
 RoadScenario makeRoadScenario(const RoadScenarioOptions& o) {
   RoadScenario out;
   auto& problem = out.problem;
-  const double total = o.lead_in + (o.radius > 0.0 ? o.arc_length : 0.0) + o.lead_out;
+  const double total = o.leadIn + (o.radius > 0.0 ? o.arcLength : 0.0) + o.leadOut;
   const double step = 2.0;  // vertex spacing as in lanelet maps
-  const double half = 0.5 * o.lane_width;
-  const double leftEdge = o.corridor_width > 0.0 ? 0.5 * o.corridor_width
-                          : o.corridor_all_lanes ? half + o.lane_width * (o.lanes - 1)
-                                                 : half;
-  const double rightEdge = o.corridor_width > 0.0 ? -0.5 * o.corridor_width : -half;
+  const double half = 0.5 * o.laneWidth;
+  const double leftEdge = o.corridorWidth > 0.0 ? 0.5 * o.corridorWidth
+                          : o.corridorAllLanes ? half + o.laneWidth * (o.lanes - 1)
+                                               : half;
+  const double rightEdge = o.corridorWidth > 0.0 ? -0.5 * o.corridorWidth : -half;
   for (double s = 0.0; s <= total + 1e-9; s += step) {
     problem.reference.push_back(offsetAt(o, s, 0.0));
-    problem.left_bound.push_back(offsetAt(o, s, leftEdge));
-    problem.right_bound.push_back(offsetAt(o, s, rightEdge));
-    problem.speed_objective.push_back(o.speed_limit);
+    problem.leftBound.push_back(offsetAt(o, s, leftEdge));
+    problem.rightBound.push_back(offsetAt(o, s, rightEdge));
+    problem.speedObjective.push_back(o.speedLimit);
   }
   for (int line = 0; line <= o.lanes; ++line) {
     std::vector<Eigen::Vector2d> marking;
     for (double s = 0.0; s <= total + 1e-9; s += step) {
-      marking.push_back(offsetAt(o, s, -half + o.lane_width * line));
+      marking.push_back(offsetAt(o, s, -half + o.laneWidth * line));
     }
-    out.lane_markings.push_back(std::move(marking));
+    out.laneMarkings.push_back(std::move(marking));
   }
   const double egoS = 10.0;
   const Pose ego = centreAt(o, egoS);
-  problem.ego.position = offsetAt(o, egoS, o.ego_offset);
+  problem.ego.position = offsetAt(o, egoS, o.egoOffset);
   problem.ego.heading = ego.heading;
-  problem.ego.speed = o.ego_speed;
-  problem.ego.curvature = (o.radius > 0.0 && egoS > o.lead_in) ? 1.0 / o.radius : 0.0;
+  problem.ego.speed = o.egoSpeed;
+  problem.ego.curvature = (o.radius > 0.0 && egoS > o.leadIn) ? 1.0 / o.radius : 0.0;
   if (o.leader) {
     ObjectPrediction leader;
     leader.id = "leader";
     // Prediction at constant speed along the lane, 0.1 s apart over 6 s.
     for (int k = 0; k <= 60; ++k) {
       const double t = 0.1 * k;
-      const double s = egoS + o.leader_gap + o.leader_speed * t;
+      const double s = egoS + o.leaderGap + o.leaderSpeed * t;
       const Pose pose = centreAt(o, s);
-      leader.poses.push_back({t, pose.p, pose.heading, o.leader_speed});
+      leader.poses.push_back({t, pose.p, pose.heading, o.leaderSpeed});
     }
     problem.leaders.push_back(std::move(leader));
   }
-  if (o.stop_at >= 0.0) {
-    const Pose stop = centreAt(o, egoS + o.stop_at);
+  if (o.stopAt >= 0.0) {
+    const Pose stop = centreAt(o, egoS + o.stopAt);
     problem.stops.push_back({"stop", stop.p, stop.heading});
   }
   return out;
@@ -84,11 +84,11 @@ RoadScenario makeRoadScenario(const RoadScenarioOptions& o) {
 RoadScenarioOptions curvedTwoLaneWithLeader() {
   RoadScenarioOptions o;
   o.radius = 120.0;
-  o.arc_length = 160.0;
+  o.arcLength = 160.0;
   o.lanes = 2;
   o.leader = true;
-  o.leader_gap = 35.0;
-  o.leader_speed = 30.0 / 3.6;
+  o.leaderGap = 35.0;
+  o.leaderSpeed = 30.0 / 3.6;
   return o;
 }
 

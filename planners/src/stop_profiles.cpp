@@ -24,13 +24,13 @@ Trajectory stopProfile(EgoState ego, const std::vector<Eigen::Vector2d>& path, d
   ego.time = finiteOr(ego.time, 0.0);
   decel = std::max(0.1, finiteOr(decel, 3.0));
   jerk = std::max(0.1, finiteOr(jerk, 2.0));
-  const double dt = o.step_time > 0.0 ? o.step_time : 0.1;
+  const double dt = o.stepTime > 0.0 ? o.stepTime : 0.1;
   // Start from the current acceleration, limited to what the profile may command.
   Longitudinal st{0.0, ego.speed, std::clamp(finiteOr(ego.acceleration, 0.0), -decel, 2.0)};
   const detail::LanePath stopPath(ego, path);
 
   Trajectory out;
-  const auto maxSteps = static_cast<int>(std::ceil(std::max(o.max_duration, o.min_duration) / dt));
+  const auto maxSteps = static_cast<int>(std::ceil(std::max(o.maxDuration, o.minDuration) / dt));
   double standstillSince = -1.0;
   for (int k = 0; k <= maxSteps; ++k) {
     const double t = dt * k;
@@ -42,7 +42,7 @@ Trajectory stopProfile(EgoState ego, const std::vector<Eigen::Vector2d>& path, d
     p.acceleration = st.a;
     out.points.push_back(p);
     if (st.v <= 0.0 && standstillSince < 0.0) standstillSince = t;
-    if (standstillSince >= 0.0 && t >= standstillSince + o.hold && t >= o.min_duration) break;
+    if (standstillSince >= 0.0 && t >= standstillSince + o.hold && t >= o.minDuration) break;
     if (st.v <= 0.0) {
       st.a = 0.0;
       continue;
@@ -88,7 +88,7 @@ Trajectory safeStop(const EgoState& ego, const std::vector<Eigen::Vector2d>& pat
 
 Trajectory emergencyStop(const EgoState& ego, const std::vector<Eigen::Vector2d>& path,
                          const VehicleParameters& vehicle, const StopProfileOptions& options) {
-  return stopProfile(ego, path, vehicle.emergency_deceleration, vehicle.emergency_jerk, false,
+  return stopProfile(ego, path, vehicle.emergencyDeceleration, vehicle.emergencyJerk, false,
                      options);
 }
 

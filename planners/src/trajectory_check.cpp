@@ -67,8 +67,8 @@ CheckReport checkTrajectory(const CorridorProblem& problem, const VehicleParamet
                             const PlannerOptions& options, const Trajectory& trajectory,
                             const CheckTolerances& tol) {
   CheckReport report;
-  report.min_bound_clearance = std::numeric_limits<double>::infinity();
-  report.min_leader_distance = std::numeric_limits<double>::infinity();
+  report.minBoundClearance = std::numeric_limits<double>::infinity();
+  report.minLeaderDistance = std::numeric_limits<double>::infinity();
   const auto fail = [&](double t, const std::string& what, double amount) {
     std::ostringstream line;
     line << "t=" << t << ": " << what << " (by " << amount << ")";
@@ -86,7 +86,7 @@ CheckReport checkTrajectory(const CorridorProblem& problem, const VehicleParamet
       return report;
     }
   }
-  const double dt = options.step_time;
+  const double dt = options.stepTime;
   // The first point is the ego state.
   if ((pts.front().position - problem.ego.position).norm() > 0.05) {
     fail(pts.front().time, "first point is not at the ego position",
@@ -105,30 +105,30 @@ CheckReport checkTrajectory(const CorridorProblem& problem, const VehicleParamet
       fail(t, "time step differs from the planner's", p.time - pts[k - 1].time - dt);
     }
     if (p.speed < -tol.speed) fail(t, "negative speed", -p.speed);
-    if (p.speed > vehicle.max_speed + tol.speed) fail(t, "speed above max", p.speed - vehicle.max_speed);
-    if (p.acceleration > vehicle.max_acceleration + tol.acceleration ||
-        p.acceleration < vehicle.min_acceleration - tol.acceleration) {
+    if (p.speed > vehicle.maxSpeed + tol.speed) fail(t, "speed above max", p.speed - vehicle.maxSpeed);
+    if (p.acceleration > vehicle.maxAcceleration + tol.acceleration ||
+        p.acceleration < vehicle.minAcceleration - tol.acceleration) {
       fail(t, "acceleration out of limits", p.acceleration);
     }
-    if (std::abs(p.curvature) > vehicle.max_curvature + tol.curvature) {
-      fail(t, "curvature above max", std::abs(p.curvature) - vehicle.max_curvature);
+    if (std::abs(p.curvature) > vehicle.maxCurvature + tol.curvature) {
+      fail(t, "curvature above max", std::abs(p.curvature) - vehicle.maxCurvature);
     }
     const double alat = p.speed * p.speed * std::abs(p.curvature);
-    report.max_lateral_acceleration = std::max(report.max_lateral_acceleration, alat);
-    if (k > 0 && alat > vehicle.max_lateral_acceleration + tol.lateral_acceleration) {
-      fail(t, "lateral acceleration above max", alat - vehicle.max_lateral_acceleration);
+    report.maxLateralAcceleration = std::max(report.maxLateralAcceleration, alat);
+    if (k > 0 && alat > vehicle.maxLateralAcceleration + tol.lateralAcceleration) {
+      fail(t, "lateral acceleration above max", alat - vehicle.maxLateralAcceleration);
     }
     if (k > 0) {
       const auto& q = pts[k - 1];
       // Finite differences: the trajectory's own fields must agree with its motion.
       const double accel = (p.speed - q.speed) / dt;
-      if (accel > vehicle.max_acceleration + tol.acceleration ||
-          accel < vehicle.min_acceleration - tol.acceleration) {
+      if (accel > vehicle.maxAcceleration + tol.acceleration ||
+          accel < vehicle.minAcceleration - tol.acceleration) {
         fail(t, "speed changes faster than the acceleration limits", accel);
       }
       const double jerk = (p.acceleration - q.acceleration) / dt;
-      if (std::abs(jerk) > vehicle.max_jerk + tol.jerk) {
-        fail(t, "jerk above max", std::abs(jerk) - vehicle.max_jerk);
+      if (std::abs(jerk) > vehicle.maxJerk + tol.jerk) {
+        fail(t, "jerk above max", std::abs(jerk) - vehicle.maxJerk);
       }
       const Vec step = p.position - q.position;
       const double expected = 0.5 * (p.speed + q.speed) * dt;
@@ -141,7 +141,7 @@ CheckReport checkTrajectory(const CorridorProblem& problem, const VehicleParamet
         const double err = std::abs(std::remainder(dir - mid, 2 * std::numbers::pi));
         if (err > 0.05) fail(t, "motion does not follow the heading", err);
         const double turn = std::abs(std::remainder(p.heading - q.heading, 2 * std::numbers::pi)) / step.norm();
-        if (turn > 1.1 * vehicle.max_curvature + tol.curvature) {
+        if (turn > 1.1 * vehicle.maxCurvature + tol.curvature) {
           fail(t, "heading turns faster than the curvature limit", turn);
         }
       }
@@ -153,10 +153,10 @@ CheckReport checkTrajectory(const CorridorProblem& problem, const VehicleParamet
     for (const double a : {-halfL, 0.0, halfL}) {
       for (const double b : {-halfW, halfW}) {
         const Vec c = p.position + a * f + b * l;
-        const double toLeft = -signedDistance(problem.left_bound, c);
-        const double toRight = signedDistance(problem.right_bound, c);
+        const double toLeft = -signedDistance(problem.leftBound, c);
+        const double toRight = signedDistance(problem.rightBound, c);
         const double clearance = std::min(toLeft, toRight);
-        report.min_bound_clearance = std::min(report.min_bound_clearance, clearance);
+        report.minBoundClearance = std::min(report.minBoundClearance, clearance);
         if (clearance < -tol.position) {
           fail(t, toLeft < toRight ? "footprint crosses the left bound" : "footprint crosses the right bound",
                -clearance);
@@ -178,10 +178,10 @@ CheckReport checkTrajectory(const CorridorProblem& problem, const VehicleParamet
       const Vec c = objectCentreAt(leader, t - problem.ego.time, &h);
       const Vec dir(std::cos(h), std::sin(h));
       const double gap = (c - 0.5 * leader.length * dir - egoFront).dot(dir);
-      report.min_leader_distance = std::min(report.min_leader_distance, gap);
-      if (gap < options.standstill_distance - tol.position) {
+      report.minLeaderDistance = std::min(report.minLeaderDistance, gap);
+      if (gap < options.standstillDistance - tol.position) {
         fail(t, "closer to leader '" + leader.id + "' than the standstill distance",
-             options.standstill_distance - gap);
+             options.standstillDistance - gap);
       }
     }
     for (const auto& stop : problem.stops) {

@@ -46,31 +46,31 @@ PlanResult planAndCheck(CorridorPlanner& planner, const CorridorProblem& problem
 
 TEST(planners_CorridorPlanner, StraightRoadDrivesAtTheSpeedLimit) {
   RoadScenarioOptions o;
-  o.lead_in = 400.0;  // the corridor's end is a stop: keep it far beyond the horizon
-  o.ego_speed = 10.0;
-  o.speed_limit = 50.0 / 3.6;
+  o.leadIn = 400.0;  // the corridor's end is a stop: keep it far beyond the horizon
+  o.egoSpeed = 10.0;
+  o.speedLimit = 50.0 / 3.6;
   const auto scenario = makeRoadScenario(o);
   CorridorPlanner planner;
   const PlanResult result = planAndCheck(planner, scenario.problem);
   ASSERT_TRUE(result.ok()) << result.message;
   const auto& pts = result.trajectory->points;
-  EXPECT_NEAR(pts.back().speed, o.speed_limit, 0.3);
+  EXPECT_NEAR(pts.back().speed, o.speedLimit, 0.3);
   for (const auto& p : pts) {
-    EXPECT_LE(p.speed, o.speed_limit + 0.3);  // small finite-horizon overshoot (about 2 %)
+    EXPECT_LE(p.speed, o.speedLimit + 0.3);  // small finite-horizon overshoot (about 2 %)
     EXPECT_NEAR(p.position.y(), 0.0, 0.05);  // stays on the reference line
   }
 }
 
 TEST(planners_CorridorPlanner, StraightRoadAtTheSpeedLimitKeepsIt) {
   RoadScenarioOptions o;
-  o.lead_in = 400.0;
-  o.ego_speed = o.speed_limit;
+  o.leadIn = 400.0;
+  o.egoSpeed = o.speedLimit;
   const auto scenario = makeRoadScenario(o);
   CorridorPlanner planner;
   const PlanResult result = planAndCheck(planner, scenario.problem);
   ASSERT_TRUE(result.ok()) << result.message;
   for (const auto& p : result.trajectory->points) {
-    EXPECT_NEAR(p.speed, o.speed_limit, 0.05);
+    EXPECT_NEAR(p.speed, o.speedLimit, 0.05);
     EXPECT_NEAR(p.acceleration, 0.0, 0.05);
   }
 }
@@ -78,9 +78,9 @@ TEST(planners_CorridorPlanner, StraightRoadAtTheSpeedLimitKeepsIt) {
 TEST(planners_CorridorPlanner, CurveLimitsTheSpeedByLateralAcceleration) {
   RoadScenarioOptions o;
   o.radius = 40.0;
-  o.lead_in = 30.0;
-  o.speed_limit = 80.0 / 3.6;
-  o.ego_speed = 13.0;
+  o.leadIn = 30.0;
+  o.speedLimit = 80.0 / 3.6;
+  o.egoSpeed = 13.0;
   const auto scenario = makeRoadScenario(o);
   CorridorPlanner planner;
   const PlanResult result = planAndCheck(planner, scenario.problem);
@@ -95,13 +95,13 @@ TEST(planners_CorridorPlanner, CurveLimitsTheSpeedByLateralAcceleration) {
     const Eigen::Vector2d b = pts[k + 1].position - pts[k].position;
     const Eigen::Vector2d c = pts[k + 1].position - pts[k - 1].position;
     const double kappa = 2.0 * (a.x() * b.y() - a.y() * b.x()) / (a.norm() * b.norm() * c.norm());
-    EXPECT_LE(pts[k].speed * pts[k].speed * std::abs(kappa), veh.max_lateral_acceleration + 0.15);
-    if (pts[k].position.x() > o.lead_in + 5.0) {
+    EXPECT_LE(pts[k].speed * pts[k].speed * std::abs(kappa), veh.maxLateralAcceleration + 0.15);
+    if (pts[k].position.x() > o.leadIn + 5.0) {
       inCurveMax = std::max(inCurveMax, pts[k].speed);
     }
   }
   EXPECT_GT(inCurveMax, 0.0) << "the horizon should reach the curve";
-  EXPECT_LT(inCurveMax, 0.6 * o.speed_limit);  // well below the limit of 22 m/s
+  EXPECT_LT(inCurveMax, 0.6 * o.speedLimit);  // well below the limit of 22 m/s
 }
 
 // Receding horizon: the ego follows each plan for `stride` steps, then replans (warm-started).
@@ -117,11 +117,11 @@ void runClosedLoop(CorridorPlanner& planner, CorridorProblem& problem, int ticks
 
 TEST(planners_CorridorPlanner, FollowsASlowerLeaderAtTheTimeGap) {
   RoadScenarioOptions o;
-  o.lead_in = 600.0;
-  o.ego_speed = 50.0 / 3.6;
+  o.leadIn = 600.0;
+  o.egoSpeed = 50.0 / 3.6;
   o.leader = true;
-  o.leader_gap = 50.0;
-  o.leader_speed = 30.0 / 3.6;
+  o.leaderGap = 50.0;
+  o.leaderSpeed = 30.0 / 3.6;
   auto scenario = makeRoadScenario(o);
   CorridorPlanner planner;
   runClosedLoop(planner, scenario.problem, 100, 2);  // 20 s
@@ -129,17 +129,17 @@ TEST(planners_CorridorPlanner, FollowsASlowerLeaderAtTheTimeGap) {
   const auto& leader = scenario.problem.leaders.front();
   // Leader's centre now, from its constant-speed prediction.
   const double leaderX = leader.poses.front().position.x() -
-                         leader.poses.front().time * o.leader_speed;
+                         leader.poses.front().time * o.leaderSpeed;
   const double gap = leaderX - 0.5 * leader.length - (scenario.problem.ego.position.x() +
                                                         0.5 * planner.vehicle().length);
-  EXPECT_NEAR(scenario.problem.ego.speed, o.leader_speed, 0.3);
-  EXPECT_NEAR(gap, opt.standstill_distance + opt.time_gap * o.leader_speed, 1.5);
+  EXPECT_NEAR(scenario.problem.ego.speed, o.leaderSpeed, 0.3);
+  EXPECT_NEAR(gap, opt.standstillDistance + opt.timeGap * o.leaderSpeed, 1.5);
 }
 
 TEST(planners_CorridorPlanner, StopsAtAStopObject) {
   RoadScenarioOptions o;
-  o.ego_speed = 10.0;
-  o.stop_at = 30.0;
+  o.egoSpeed = 10.0;
+  o.stopAt = 30.0;
   auto scenario = makeRoadScenario(o);
   CorridorPlanner planner;
   runClosedLoop(planner, scenario.problem, 50, 2);  // 10 s
@@ -147,44 +147,44 @@ TEST(planners_CorridorPlanner, StopsAtAStopObject) {
   EXPECT_LT(ego.speed, 0.05);
   const double stopX = scenario.problem.stops.front().position.x();
   const double front = ego.position.x() + 0.5 * planner.vehicle().length;
-  EXPECT_LE(front, stopX - planner.options().stop_margin + 0.02);
-  EXPECT_GT(front, stopX - planner.options().stop_margin - 1.0);  // and does stop near it
+  EXPECT_LE(front, stopX - planner.options().stopMargin + 0.02);
+  EXPECT_GT(front, stopX - planner.options().stopMargin - 1.0);  // and does stop near it
 }
 
 TEST(planners_CorridorPlanner, StopBeyondTheHorizonStaysReachable) {
   RoadScenarioOptions o;
-  o.ego_speed = 50.0 / 3.6;
-  o.stop_at = 90.0;  // not reachable within 5 s at a comfortable deceleration
+  o.egoSpeed = 50.0 / 3.6;
+  o.stopAt = 90.0;  // not reachable within 5 s at a comfortable deceleration
   const auto scenario = makeRoadScenario(o);
   CorridorPlanner planner;
   const PlanResult result = planAndCheck(planner, scenario.problem);
   ASSERT_TRUE(result.ok()) << result.message;
   const auto& last = result.trajectory->points.back();
   const double stopX = scenario.problem.stops.front().position.x();
-  const double room = stopX - planner.options().stop_margin -
+  const double room = stopX - planner.options().stopMargin -
                       (last.position.x() + 0.5 * planner.vehicle().length);
   // Terminal condition: the ego can still stop with the stop deceleration.
-  EXPECT_LE(last.speed * last.speed, 2.0 * planner.options().stop_deceleration * room + 1e-3);
+  EXPECT_LE(last.speed * last.speed, 2.0 * planner.options().stopDeceleration * room + 1e-3);
 }
 
 TEST(planners_CorridorPlanner, TooNarrowCorridorIsReportedInfeasible) {
   RoadScenarioOptions o;
-  o.corridor_width = 1.7;  // the vehicle is 1.9 m wide
+  o.corridorWidth = 1.7;  // the vehicle is 1.9 m wide
   const auto scenario = makeRoadScenario(o);
   CorridorPlanner planner;
   const PlanResult result = planAndCheck(planner, scenario.problem);
   EXPECT_FALSE(result.ok());
   EXPECT_FALSE(result.trajectory.has_value());
   EXPECT_EQ(result.status, PlanStatus::kSolverFailed);
-  EXPECT_NE(result.ipopt_status_name, "Solve_Succeeded");
-  EXPECT_FALSE(result.ipopt_status_name.empty());
+  EXPECT_NE(result.ipoptStatusName, "Solve_Succeeded");
+  EXPECT_FALSE(result.ipoptStatusName.empty());
   EXPECT_FALSE(result.message.empty());
 }
 
 TEST(planners_CorridorPlanner, OffsetStartReturnsToTheReferenceLine) {
   RoadScenarioOptions o;
-  o.ego_offset = 0.6;
-  o.corridor_all_lanes = true;
+  o.egoOffset = 0.6;
+  o.corridorAllLanes = true;
   const auto scenario = makeRoadScenario(o);
   CorridorPlanner planner;
   const PlanResult result = planAndCheck(planner, scenario.problem);
@@ -194,12 +194,12 @@ TEST(planners_CorridorPlanner, OffsetStartReturnsToTheReferenceLine) {
 
 TEST(planners_CorridorPlanner, MoreCoveringCirclesAdmitAStartFurtherOffCentre) {
   RoadScenarioOptions o;
-  o.ego_offset = 0.55;  // 3 circles allow 0.46 m in a 3.5 m lane, 5 circles 0.64 m
+  o.egoOffset = 0.55;  // 3 circles allow 0.46 m in a 3.5 m lane, 5 circles 0.64 m
   const auto scenario = makeRoadScenario(o);
   CorridorPlanner three;
   EXPECT_FALSE(planAndCheck(three, scenario.problem).ok());
   VehicleParameters vehicle;
-  vehicle.covering_circles = 5;
+  vehicle.coveringCircles = 5;
   CorridorPlanner five(vehicle);
   const PlanResult result = planAndCheck(five, scenario.problem);
   ASSERT_TRUE(result.ok()) << result.message;
@@ -220,13 +220,13 @@ TEST(planners_CorridorPlanner, WarmStartNeedsFewerIterationsAndAgrees) {
   CorridorPlanner planner;
   const PlanResult first = planAndCheck(planner, scenario.problem);
   ASSERT_TRUE(first.ok()) << first.message;
-  EXPECT_FALSE(first.warm_started);
+  EXPECT_FALSE(first.warmStarted);
   const auto& next = first.trajectory->points[1];
   EgoState ego{next.position, next.heading, next.speed, next.acceleration, next.curvature, next.time};
   advanceScenario(scenario.problem, ego);
   const PlanResult warm = planAndCheck(planner, scenario.problem);
   ASSERT_TRUE(warm.ok()) << warm.message;
-  EXPECT_TRUE(warm.warm_started);
+  EXPECT_TRUE(warm.warmStarted);
   CorridorPlanner cold;
   const PlanResult coldResult = planAndCheck(cold, scenario.problem);
   ASSERT_TRUE(coldResult.ok()) << coldResult.message;
@@ -242,19 +242,19 @@ TEST(planners_CorridorPlanner, WarmStartNeedsFewerIterationsAndAgrees) {
 // where every term is active: curve, leader, lateral offset, lateral motion.
 TEST(planners_CorridorPlanner, ExactDerivativesPassIpoptsDerivativeChecker) {
   RoadScenarioOptions o = curvedTwoLaneWithLeader();
-  o.ego_offset = 0.4;
-  o.corridor_all_lanes = true;
-  o.lead_in = 12.0;  // the arc starts right ahead, so curvature derivatives are non-zero
+  o.egoOffset = 0.4;
+  o.corridorAllLanes = true;
+  o.leadIn = 12.0;  // the arc starts right ahead, so curvature derivatives are non-zero
   const auto scenario = makeRoadScenario(o);
   const auto file = std::filesystem::temp_directory_path() /
                     ("planners_derivative_check_" + std::to_string(::getpid()) + ".txt");
   PlannerOptions options;
   options.steps = 10;  // the checker is slow (minutes at 50 steps); 10 steps cover every term
-  options.max_iterations = 0;  // only check at the start point
-  options.ipopt_string_options = {{"derivative_test", "second-order"}};
-  options.ipopt_output_file = file.string();
-  options.ipopt_numeric_options = {{"derivative_test_tol", 1e-4},
-                                   {"derivative_test_perturbation", 1e-7}};
+  options.maxIterations = 0;  // only check at the start point
+  options.ipoptStringOptions = {{"derivative_test", "second-order"}};
+  options.ipoptOutputFile = file.string();
+  options.ipoptNumericOptions = {{"derivative_test_tol", 1e-4},
+                                 {"derivative_test_perturbation", 1e-7}};
   CorridorPlanner planner({}, options);
   (void)planner.plan(scenario.problem);
   std::ifstream in(file);
@@ -286,17 +286,17 @@ TEST(planners_CorridorPlanner, RandomScenariosGiveCheckedTrajectoriesOrFailureVa
   for (int i = 0; i < kScenarios; ++i) {
     RoadScenarioOptions o;
     o.radius = uniform(0.0, 1.0) < 0.25 ? 0.0 : uniform(40.0, 300.0);
-    o.lead_in = uniform(12.0, 60.0);
-    o.speed_limit = uniform(8.0, 25.0);
-    o.ego_speed = uniform(0.0, 20.0);
+    o.leadIn = uniform(12.0, 60.0);
+    o.speedLimit = uniform(8.0, 25.0);
+    o.egoSpeed = uniform(0.0, 20.0);
     // Within +-0.4 m the covering circles of a 1.9 m vehicle start inside a 3.5 m lane (at
     // 0.5 m they stick out, and the planner reports the start infeasible; see docs).
-    o.ego_offset = uniform(-0.4, 0.4);
-    o.corridor_all_lanes = uniform(0.0, 1.0) < 0.3;
+    o.egoOffset = uniform(-0.4, 0.4);
+    o.corridorAllLanes = uniform(0.0, 1.0) < 0.3;
     o.leader = uniform(0.0, 1.0) < 0.5;
-    o.leader_gap = uniform(15.0, 60.0);
-    o.leader_speed = uniform(0.0, 15.0);
-    o.stop_at = uniform(0.0, 1.0) < 0.3 ? uniform(10.0, 80.0) : -1.0;
+    o.leaderGap = uniform(15.0, 60.0);
+    o.leaderSpeed = uniform(0.0, 15.0);
+    o.stopAt = uniform(0.0, 1.0) < 0.3 ? uniform(10.0, 80.0) : -1.0;
     auto scenario = makeRoadScenario(o);
     scenario.problem.ego.time = 0.1 * i;
     const PlanResult result = planAndCheck(planner, scenario.problem);
@@ -305,7 +305,7 @@ TEST(planners_CorridorPlanner, RandomScenariosGiveCheckedTrajectoriesOrFailureVa
     } else {
       EXPECT_NE(result.status, PlanStatus::kSuccess);
       EXPECT_FALSE(result.message.empty()) << "scenario " << i;
-      EXPECT_FALSE(result.ipopt_status_name.empty()) << "scenario " << i;
+      EXPECT_FALSE(result.ipoptStatusName.empty()) << "scenario " << i;
     }
   }
   EXPECT_GE(feasible, kScenarios * 3 / 4);

@@ -22,14 +22,14 @@ ObjectPrediction standing(const std::string& id, Eigen::Vector2d at) {
 const EvasiveCandidate& find(const std::vector<EvasiveCandidate>& all, double offset, double duration,
                              double decel) {
   for (const auto& c : all) {
-    if (c.lateral_offset == offset && c.duration == duration && c.deceleration == decel) return c;
+    if (c.lateralOffset == offset && c.duration == duration && c.deceleration == decel) return c;
   }
   throw std::runtime_error("no such candidate");
 }
 
 TEST(planners_EvadeObject, SwervesAroundAStandingObstacleIntoTheFreeLane) {
   RoadScenarioOptions o;
-  o.ego_speed = 15.0;
+  o.egoSpeed = 15.0;
   const auto road = makeRoadScenario(o);
   const Eigen::Vector2d ego = road.problem.ego.position;
   const std::vector<ObjectPrediction> objects{standing("obstacle", ego + Eigen::Vector2d(30.0, 0.0))};
@@ -38,40 +38,40 @@ TEST(planners_EvadeObject, SwervesAroundAStandingObstacleIntoTheFreeLane) {
 
   // A full lane to the left, quickly: passes; 1.5 m is not enough for two 1.9 m wide boxes.
   const auto& left = find(all, 3.5, 1.5, 0.0);
-  EXPECT_TRUE(left.collision_free);
-  EXPECT_GT(left.min_distance, 1.0);
-  EXPECT_EQ(left.closest_object, "obstacle");
-  EXPECT_FALSE(left.collision_time.has_value());
+  EXPECT_TRUE(left.collisionFree);
+  EXPECT_GT(left.minDistance, 1.0);
+  EXPECT_EQ(left.closestObject, "obstacle");
+  EXPECT_FALSE(left.collisionTime.has_value());
   const auto& shallow = find(all, 1.5, 1.5, 0.0);
-  EXPECT_FALSE(shallow.collision_free);
-  EXPECT_EQ(shallow.min_distance, 0.0);
-  ASSERT_TRUE(shallow.collision_time.has_value());
-  EXPECT_EQ(shallow.collision_object, "obstacle");
+  EXPECT_FALSE(shallow.collisionFree);
+  EXPECT_EQ(shallow.minDistance, 0.0);
+  ASSERT_TRUE(shallow.collisionTime.has_value());
+  EXPECT_EQ(shallow.collisionObject, "obstacle");
   // Reaches the obstacle (about 25 m, 1.7 s) before a slow 3.5 s move of 2.5 m is far enough.
-  EXPECT_FALSE(find(all, 2.5, 3.5, 0.0).collision_free);
+  EXPECT_FALSE(find(all, 2.5, 3.5, 0.0).collisionFree);
 
   for (const auto& c : all) {
     ASSERT_EQ(c.trajectory.points.size(), 51u);
     // Ends at the requested offset with the lane's heading (after the move is complete).
     const auto& last = c.trajectory.points.back();
     if (c.deceleration == 0.0) {
-      EXPECT_NEAR(last.position.y() - ego.y(), c.lateral_offset, 1e-6);
+      EXPECT_NEAR(last.position.y() - ego.y(), c.lateralOffset, 1e-6);
       EXPECT_NEAR(last.heading, 0.0, 1e-6);
     }
-    if (c.collision_free) {
-      EXPECT_GT(c.min_distance, 0.0);
+    if (c.collisionFree) {
+      EXPECT_GT(c.minDistance, 0.0);
     }
   }
   const auto best = bestEvasiveCandidate(all);
   ASSERT_TRUE(best.has_value());
-  EXPECT_TRUE(all[*best].collision_free);
-  EXPECT_TRUE(all[*best].within_limits);
-  EXPECT_GE(std::abs(all[*best].lateral_offset), 2.5);
+  EXPECT_TRUE(all[*best].collisionFree);
+  EXPECT_TRUE(all[*best].withinLimits);
+  EXPECT_GE(std::abs(all[*best].lateralOffset), 2.5);
 }
 
 TEST(planners_EvadeObject, TrafficInTheLeftLaneBlocksTheLeftCandidates) {
   RoadScenarioOptions o;
-  o.ego_speed = 15.0;
+  o.egoSpeed = 15.0;
   const auto road = makeRoadScenario(o);
   const Eigen::Vector2d ego = road.problem.ego.position;
   ObjectPrediction overtaking;
@@ -85,18 +85,18 @@ TEST(planners_EvadeObject, TrafficInTheLeftLaneBlocksTheLeftCandidates) {
   const auto all = evasiveCandidates(road.problem.ego, road.problem.reference, objects, {});
   for (const auto& c : all) {
     // Without braking the ego stays beside the overtaking car (braking lets it pass first).
-    if (c.lateral_offset >= 2.5 && c.deceleration == 0.0) {
-      EXPECT_FALSE(c.collision_free) << c.lateral_offset << " " << c.duration;
+    if (c.lateralOffset >= 2.5 && c.deceleration == 0.0) {
+      EXPECT_FALSE(c.collisionFree) << c.lateralOffset << " " << c.duration;
     }
   }
   const auto best = bestEvasiveCandidate(all);
   ASSERT_TRUE(best.has_value());
-  EXPECT_LT(all[*best].lateral_offset, 0.0);  // to the right
+  EXPECT_LT(all[*best].lateralOffset, 0.0);  // to the right
 }
 
 TEST(planners_EvadeObject, NoEscapeMeansNoBestCandidate) {
   RoadScenarioOptions o;
-  o.ego_speed = 20.0;
+  o.egoSpeed = 20.0;
   const auto road = makeRoadScenario(o);
   const Eigen::Vector2d ego = road.problem.ego.position;
   std::vector<ObjectPrediction> wall;
@@ -104,7 +104,7 @@ TEST(planners_EvadeObject, NoEscapeMeansNoBestCandidate) {
     wall.push_back(standing("wall" + std::to_string(i), ego + Eigen::Vector2d(12.0, 1.8 * i)));
   }
   const auto all = evasiveCandidates(road.problem.ego, road.problem.reference, wall, {});
-  for (const auto& c : all) EXPECT_FALSE(c.collision_free);
+  for (const auto& c : all) EXPECT_FALSE(c.collisionFree);
   EXPECT_FALSE(bestEvasiveCandidate(all).has_value());
 }
 

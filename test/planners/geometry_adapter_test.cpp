@@ -20,10 +20,10 @@ TEST(planners_GeometryAdapter, GeometryCorridorAndLeaderPlanAndPassTheChecker) {
   const auto scenario = makeRoadScenario(curvedTwoLaneWithLeader());
   const auto& own = scenario.problem;
   geometry::Corridor corridor;
-  corridor.left = toPolyline(own.left_bound);
-  corridor.right = toPolyline(own.right_bound);
+  corridor.left = toPolyline(own.leftBound);
+  corridor.right = toPolyline(own.rightBound);
   corridor.reference = toPolyline(own.reference);
-  corridor.speedLimits = own.speed_objective;
+  corridor.speedLimits = own.speedObjective;
   geometry::PredictedObject leader;
   leader.id = 42;
   leader.length = own.leaders.front().length;

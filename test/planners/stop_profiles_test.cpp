@@ -15,9 +15,9 @@ namespace {
 RoadScenario curvedRoad(double speed, double offset = 0.0) {
   RoadScenarioOptions o;
   o.radius = 60.0;
-  o.lead_in = 15.0;
-  o.ego_speed = speed;
-  o.ego_offset = offset;
+  o.leadIn = 15.0;
+  o.egoSpeed = speed;
+  o.egoOffset = offset;
   return makeRoadScenario(o);
 }
 
@@ -43,11 +43,11 @@ TEST(planners_SafeStop, StopsAlongTheLaneWithinDecelerationAndJerkBounds) {
   const auto road = curvedRoad(15.0, 0.3);
   StopProfileOptions o;
   const Trajectory t = safeStop(road.problem.ego, road.problem.reference, o);
-  expectWellFormed(t, o.step_time);
+  expectWellFormed(t, o.stepTime);
   for (std::size_t k = 1; k < t.points.size(); ++k) {
-    const double accel = (t.points[k].speed - t.points[k - 1].speed) / o.step_time;
+    const double accel = (t.points[k].speed - t.points[k - 1].speed) / o.stepTime;
     EXPECT_GE(accel, -o.deceleration - 0.05);
-    const double jerk = (t.points[k].acceleration - t.points[k - 1].acceleration) / o.step_time;
+    const double jerk = (t.points[k].acceleration - t.points[k - 1].acceleration) / o.stepTime;
     EXPECT_LE(std::abs(jerk), o.jerk + 1e-9) << "t=" << t.points[k].time;
   }
   // 15 m/s at 3 m/s^2 with 2 m/s^3 ramps: about 5 s + ramps, 40-60 m.
@@ -73,12 +73,12 @@ TEST(planners_EmergencyStop, BrakesHarderAndShorterThanSafeStop) {
     minAccel = std::min(minAccel, e.points[k].acceleration);
     const double jerk = (e.points[k].acceleration - e.points[k - 1].acceleration) / 0.1;
     if (e.points[k].speed > 0.0) {
-      EXPECT_LE(std::abs(jerk), vehicle.emergency_jerk + 1e-9);
+      EXPECT_LE(std::abs(jerk), vehicle.emergencyJerk + 1e-9);
     }
   }
-  EXPECT_NEAR(minAccel, -vehicle.emergency_deceleration, 1e-9);
+  EXPECT_NEAR(minAccel, -vehicle.emergencyDeceleration, 1e-9);
   EXPECT_LT(stoppingDistance(e), stoppingDistance(s));
-  EXPECT_LT(stoppingDistance(e), 15.0 * 15.0 / (2.0 * vehicle.emergency_deceleration) + 15.0 * 0.3);
+  EXPECT_LT(stoppingDistance(e), 15.0 * 15.0 / (2.0 * vehicle.emergencyDeceleration) + 15.0 * 0.3);
 }
 
 TEST(planners_StopProfiles, NeverFailToProduceATrajectory) {

@@ -105,10 +105,10 @@ void writeSvg(std::ostream& svg, const pl::RoadScenario& scenario, const pl::Pla
       << "<text x=\"20\" y=\"28\" font-size=\"16\">" << title << "</text>\n";
   // Corridor as a filled polygon, lane markings, reference line.
   std::string corridor = "<polygon fill=\"#cfe8ff\" stroke=\"#3a7bd5\" stroke-width=\"1.5\" points=\"";
-  for (const auto& q : problem.left_bound) corridor += f.p(q) + ' ';
-  for (auto it = problem.right_bound.rbegin(); it != problem.right_bound.rend(); ++it) corridor += f.p(*it) + ' ';
+  for (const auto& q : problem.leftBound) corridor += f.p(q) + ' ';
+  for (auto it = problem.rightBound.rbegin(); it != problem.rightBound.rend(); ++it) corridor += f.p(*it) + ' ';
   svg << corridor << "\"/>\n";
-  for (const auto& m : scenario.lane_markings) {
+  for (const auto& m : scenario.laneMarkings) {
     svg << polyline(f, m, "stroke=\"#888\" stroke-width=\"1\" stroke-dasharray=\"6,4\"");
   }
   svg << polyline(f, problem.reference, "stroke=\"#3a7bd5\" stroke-width=\"1\" stroke-dasharray=\"2,3\"");
@@ -155,7 +155,7 @@ void writeSvg(std::ostream& svg, const pl::RoadScenario& scenario, const pl::Pla
   const double plotLeft = 70.0, plotWidth = width - 110.0;
   const double tMax = 5.0;
   double vMax = problem.ego.speed;
-  for (double v : problem.speed_objective) vMax = std::max(vMax, v);
+  for (double v : problem.speedObjective) vMax = std::max(vMax, v);
   vMax = std::ceil((vMax + 1.0) / 5.0) * 5.0;
   const auto px = [&](double t, double v) {
     std::ostringstream s;
@@ -183,8 +183,8 @@ void writeSvg(std::ostream& svg, const pl::RoadScenario& scenario, const pl::Pla
     svg << "<text x=\"" << plotLeft + plotWidth + 6 << "\" y=\"" << plotTop + plotHeight - (a + 4.0) / 8.0 * plotHeight + 4
         << "\" fill=\"#2a9d8f\">" << a << "</text>\n";
   }
-  if (!problem.speed_objective.empty()) {
-    const double limit = problem.speed_objective.front();
+  if (!problem.speedObjective.empty()) {
+    const double limit = problem.speedObjective.front();
     svg << "<polyline fill=\"none\" stroke=\"#3a7bd5\" stroke-dasharray=\"6,4\" points=\"" << px(0, limit) << ' '
         << px(tMax, limit) << "\"/>\n";
   }
@@ -226,7 +226,7 @@ int runPlan(arbiter::tools::Args args) {
       return kExitOk;
     }
     if (arg == "--no-leader") { o.leader = false; continue; }
-    if (arg == "--all-lanes") { o.corridor_all_lanes = true; continue; }
+    if (arg == "--all-lanes") { o.corridorAllLanes = true; continue; }
     if (i + 1 >= args.size()) {
       std::cerr << "arbiter plan: unknown option or missing value: '" << arg << "' (see --help)\n";
       return kExitBadInput;
@@ -245,13 +245,13 @@ int runPlan(arbiter::tools::Args args) {
       return kExitBadInput;
     }
     if (arg == "--radius" && x >= 0.0) o.radius = x;
-    else if (arg == "--speed" && x >= 0.0) o.ego_speed = x / 3.6;
-    else if (arg == "--limit" && x > 0.0) o.speed_limit = x / 3.6;
-    else if (arg == "--leader-gap" && x > 0.0) { o.leader_gap = x; o.leader = true; }
-    else if (arg == "--leader-speed" && x >= 0.0) { o.leader_speed = x / 3.6; o.leader = true; }
-    else if (arg == "--stop-at" && x > 0.0) o.stop_at = x;
-    else if (arg == "--offset") o.ego_offset = x;
-    else if (arg == "--width" && x > 0.0) o.corridor_width = x;
+    else if (arg == "--speed" && x >= 0.0) o.egoSpeed = x / 3.6;
+    else if (arg == "--limit" && x > 0.0) o.speedLimit = x / 3.6;
+    else if (arg == "--leader-gap" && x > 0.0) { o.leaderGap = x; o.leader = true; }
+    else if (arg == "--leader-speed" && x >= 0.0) { o.leaderSpeed = x / 3.6; o.leader = true; }
+    else if (arg == "--stop-at" && x > 0.0) o.stopAt = x;
+    else if (arg == "--offset") o.egoOffset = x;
+    else if (arg == "--width" && x > 0.0) o.corridorWidth = x;
     else {
       std::cerr << "arbiter plan: unknown option or value out of range: " << arg << ' ' << value << " (see --help)\n";
       return kExitBadInput;
@@ -271,10 +271,10 @@ int runPlan(arbiter::tools::Args args) {
 
   std::cout << std::fixed << std::setprecision(2);
   std::cout << "scenario: " << (o.radius > 0 ? "left curve R=" + std::to_string(static_cast<int>(o.radius)) + " m" : std::string("straight road"))
-            << ", ego " << o.ego_speed * 3.6 << " km/h, limit " << o.speed_limit * 3.6 << " km/h";
-  if (o.leader) std::cout << ", leader " << o.leader_gap << " m ahead at " << o.leader_speed * 3.6 << " km/h";
-  if (o.stop_at > 0) std::cout << ", stop object " << o.stop_at << " m ahead";
-  std::cout << "\nplanner:  " << pl::toString(result.status) << " (Ipopt " << result.ipopt_status_name << ", "
+            << ", ego " << o.egoSpeed * 3.6 << " km/h, limit " << o.speedLimit * 3.6 << " km/h";
+  if (o.leader) std::cout << ", leader " << o.leaderGap << " m ahead at " << o.leaderSpeed * 3.6 << " km/h";
+  if (o.stopAt > 0) std::cout << ", stop object " << o.stopAt << " m ahead";
+  std::cout << "\nplanner:  " << pl::toString(result.status) << " (Ipopt " << result.ipoptStatusName << ", "
             << result.iterations << " iterations, " << ms << " ms, cost " << result.cost << ")\n";
   std::string title = "arbiter plan: ";
   int code = kExitOk;
@@ -282,9 +282,9 @@ int runPlan(arbiter::tools::Args args) {
     const auto report = pl::checkTrajectory(scenario.problem, planner.vehicle(), planner.options(), *result.trajectory);
     const auto& last = result.trajectory->points.back();
     std::cout << "check:    " << (report.ok() ? "all constraints hold" : "VIOLATED") << " (bound clearance "
-              << report.min_bound_clearance << " m, max lateral acceleration " << report.max_lateral_acceleration
+              << report.minBoundClearance << " m, max lateral acceleration " << report.maxLateralAcceleration
               << " m/s^2";
-    if (std::isfinite(report.min_leader_distance)) std::cout << ", min leader distance " << report.min_leader_distance << " m";
+    if (std::isfinite(report.minLeaderDistance)) std::cout << ", min leader distance " << report.minLeaderDistance << " m";
     std::cout << ")\n";
     for (const auto& v : report.violations) std::cout << "  " << v << '\n';
     std::cout << "at 5 s:   speed " << last.speed << " m/s, acceleration " << last.acceleration << " m/s^2\n";
@@ -292,7 +292,7 @@ int runPlan(arbiter::tools::Args args) {
     if (!report.ok()) code = kExitCheckFailed;
   } else {
     std::cout << "no trajectory: " << result.message << '\n';
-    title += "no feasible trajectory (" + result.ipopt_status_name + ")";
+    title += "no feasible trajectory (" + result.ipoptStatusName + ")";
     code = kExitCheckFailed;
   }
   std::ofstream file(out);

@@ -15,41 +15,41 @@ namespace arbiter::planners {
 /// Weights of the cost and settings of the solver.
 struct PlannerOptions {
   int steps = 50;               ///< horizon steps (50 x 0.1 s = 5 s)
-  double step_time = 0.1;       ///< s
-  double time_gap = 1.5;        ///< s, to leaders
-  double standstill_distance = 4.0;  ///< m, hard minimum distance to leaders
-  double stop_margin = 0.5;     ///< m, ego front stays this far behind stop objects
-  double footprint_margin = 0.05;  ///< m added to the circle radius (absorbs the
-                                   ///< small-angle approximations of the Frenet model)
-  double grid_spacing = 1.0;    ///< m, resampling of the reference line
-  double frame_smoothing = 2.0;  ///< m, sigma of the Gaussian smoothing of the reference line
-  double comfort_lateral_acceleration = 2.0;  ///< m/s^2, caps the speed objective in curves
+  double stepTime = 0.1;        ///< s
+  double timeGap = 1.5;         ///< s, to leaders
+  double standstillDistance = 4.0;  ///< m, hard minimum distance to leaders
+  double stopMargin = 0.5;      ///< m, ego front stays this far behind stop objects
+  double footprintMargin = 0.05;  ///< m added to the circle radius (absorbs the
+                                  ///< small-angle approximations of the Frenet model)
+  double gridSpacing = 1.0;     ///< m, resampling of the reference line
+  double frameSmoothing = 2.0;  ///< m, sigma of the Gaussian smoothing of the reference line
+  double comfortLateralAcceleration = 2.0;  ///< m/s^2, caps the speed objective in curves
 
-  double stop_deceleration = 3.0;  ///< m/s^2: at the horizon's end the ego must be able to
-                                   ///< stop before the stop bound with this deceleration
-  double weight_jerk = 1.0;
-  double weight_acceleration = 0.5;
-  double weight_lateral_jerk = 2.0;
-  double weight_lateral_acceleration = 0.5;
-  double weight_speed = 1.0;
-  double weight_offset = 1.0;   ///< deviation from the reference line
-  double weight_terminal_lateral = 2.0;  ///< lateral speed and acceleration at the end
-  double weight_gap_slack = 20.0;  ///< time gap shortfall (soft part of the leader distance)
+  double stopDeceleration = 3.0;  ///< m/s^2: at the horizon's end the ego must be able to
+                                  ///< stop before the stop bound with this deceleration
+  double weightJerk = 1.0;
+  double weightAcceleration = 0.5;
+  double weightLateralJerk = 2.0;
+  double weightLateralAcceleration = 0.5;
+  double weightSpeed = 1.0;
+  double weightOffset = 1.0;    ///< deviation from the reference line
+  double weightTerminalLateral = 2.0;  ///< lateral speed and acceleration at the end
+  double weightGapSlack = 20.0;  ///< time gap shortfall (soft part of the leader distance)
 
   double tolerance = 3e-3;      ///< Ipopt `tol` and `compl_inf_tol` (optimality)
-  double constraint_tolerance = 1e-4;  ///< Ipopt `constr_viol_tol` (feasibility)
-  int max_iterations = 300;
-  double max_cpu_time = 1.0;    ///< s
-  bool warm_start = true;       ///< reuse the previous solution (and multipliers)
-  double warm_start_mu = 1e-3;  ///< Ipopt `mu_init` of warm-started solves
-  double warm_start_push = 1e-3;  ///< `warm_start_bound_push` and `..._mult_bound_push`
-  int print_level = 0;          ///< Ipopt console output
-  std::string ipopt_output_file;    ///< Ipopt's journal to this file, if set
-  int ipopt_output_file_level = 5;
+  double constraintTolerance = 1e-4;  ///< Ipopt `constr_viol_tol` (feasibility)
+  int maxIterations = 300;
+  double maxCpuTime = 1.0;      ///< s
+  bool warmStart = true;        ///< reuse the previous solution (and multipliers)
+  double warmStartMu = 1e-3;    ///< Ipopt `mu_init` of warm-started solves
+  double warmStartPush = 1e-3;  ///< `warm_start_bound_push` and `..._mult_bound_push`
+  int printLevel = 0;           ///< Ipopt console output
+  std::string ipoptOutputFile;  ///< Ipopt's journal to this file, if set
+  int ipoptOutputFileLevel = 5;
   /// Extra Ipopt options (e.g. the derivative checker in tests).
-  std::vector<std::pair<std::string, std::string>> ipopt_string_options;
-  std::vector<std::pair<std::string, double>> ipopt_numeric_options;
-  std::vector<std::pair<std::string, int>> ipopt_integer_options;
+  std::vector<std::pair<std::string, std::string>> ipoptStringOptions;
+  std::vector<std::pair<std::string, double>> ipoptNumericOptions;
+  std::vector<std::pair<std::string, int>> ipoptIntegerOptions;
 };
 
 enum class PlanStatus {
@@ -64,13 +64,13 @@ enum class PlanStatus {
 struct PlanResult {
   PlanStatus status = PlanStatus::kSolverFailed;
   std::optional<Trajectory> trajectory;
-  int ipopt_status = 0;           ///< Ipopt's ApplicationReturnStatus as an integer
-  std::string ipopt_status_name;  ///< e.g. "Solve_Succeeded", "Infeasible_Problem_Detected"
+  int ipoptStatus = 0;            ///< Ipopt's ApplicationReturnStatus as an integer
+  std::string ipoptStatusName;    ///< e.g. "Solve_Succeeded", "Infeasible_Problem_Detected"
   std::string message;            ///< human-readable reason of a failure
   int iterations = -1;            ///< -1 when Ipopt gave no statistics
   double cost = 0.0;
-  double max_constraint_violation = 0.0;
-  bool warm_started = false;
+  double maxConstraintViolation = 0.0;
+  bool warmStarted = false;
   bool ok() const { return status == PlanStatus::kSuccess; }
 };
 

@@ -18,22 +18,22 @@ struct EvasiveOptions {
   std::vector<double> durations{1.5, 2.5, 3.5};                  ///< s of the lateral move
   std::vector<double> decelerations{0.0, 4.0};                   ///< m/s^2 while evading
   double horizon = 5.0;     ///< s
-  double step_time = 0.1;   ///< s
-  double max_lateral_acceleration = 6.0;  ///< m/s^2, limit of an evasive manoeuvre
+  double stepTime = 0.1;    ///< s
+  double maxLateralAcceleration = 6.0;  ///< m/s^2, limit of an evasive manoeuvre
 };
 
 struct EvasiveCandidate {
-  double lateral_offset = 0.0;  ///< m relative to the ego's current offset, left > 0
+  double lateralOffset = 0.0;  ///< m relative to the ego's current offset, left > 0
   double duration = 0.0;
   double deceleration = 0.0;
   Trajectory trajectory;
-  bool collision_free = false;
-  std::optional<double> collision_time;  ///< absolute time of the first overlap
-  std::string collision_object;          ///< id of the object hit first
-  double min_distance = 0.0;             ///< m, box to box over the trajectory (0 on collision)
-  std::string closest_object;
-  double max_lateral_acceleration = 0.0;  ///< m/s^2 over the trajectory
-  bool within_limits = false;  ///< lateral acceleration and curvature within the limits
+  bool collisionFree = false;
+  std::optional<double> collisionTime;   ///< absolute time of the first overlap
+  std::string collisionObject;           ///< id of the object hit first
+  double minDistance = 0.0;              ///< m, box to box over the trajectory (0 on collision)
+  std::string closestObject;
+  double maxLateralAcceleration = 0.0;  ///< m/s^2 over the trajectory
+  bool withinLimits = false;  ///< lateral acceleration and curvature within the limits
 };
 
 /// Every combination of offset, duration and deceleration, in that order. The ego follows

@@ -11,26 +11,26 @@
 namespace arbiter::planners {
 
 struct RoadScenarioOptions {
-  double lead_in = 40.0;        ///< m of straight road before the arc (ego at 10 m)
+  double leadIn = 40.0;         ///< m of straight road before the arc (ego at 10 m)
   double radius = 0.0;          ///< m of the arc, 0 for a straight road; > 0 turns left
-  double arc_length = 150.0;    ///< m
-  double lead_out = 80.0;       ///< m of straight road after the arc
-  double lane_width = 3.5;
+  double arcLength = 150.0;     ///< m
+  double leadOut = 80.0;        ///< m of straight road after the arc
+  double laneWidth = 3.5;
   int lanes = 2;                ///< lanes of the road, the ego drives on the rightmost
-  bool corridor_all_lanes = false;  ///< corridor over every lane (else only the ego lane)
-  double speed_limit = 50.0 / 3.6;
-  double ego_speed = 50.0 / 3.6;
-  double ego_offset = 0.0;      ///< m, lateral offset of the ego from its lane centre
+  bool corridorAllLanes = false;  ///< corridor over every lane (else only the ego lane)
+  double speedLimit = 50.0 / 3.6;
+  double egoSpeed = 50.0 / 3.6;
+  double egoOffset = 0.0;       ///< m, lateral offset of the ego from its lane centre
   bool leader = false;
-  double leader_gap = 40.0;     ///< m between the centres of ego and leader
-  double leader_speed = 30.0 / 3.6;
-  double stop_at = -1.0;        ///< m along the lane from the ego, < 0 for no stop object
-  double corridor_width = -1.0; ///< > 0 overrides the corridor's width (tests of narrow ones)
+  double leaderGap = 40.0;      ///< m between the centres of ego and leader
+  double leaderSpeed = 30.0 / 3.6;
+  double stopAt = -1.0;         ///< m along the lane from the ego, < 0 for no stop object
+  double corridorWidth = -1.0;  ///< > 0 overrides the corridor's width (tests of narrow ones)
 };
 
 struct RoadScenario {
   CorridorProblem problem;
-  std::vector<std::vector<Eigen::Vector2d>> lane_markings;  ///< every lane border, for drawing
+  std::vector<std::vector<Eigen::Vector2d>> laneMarkings;  ///< every lane border, for drawing
 };
 
 RoadScenario makeRoadScenario(const RoadScenarioOptions& options);

@@ -14,10 +14,10 @@ namespace arbiter::planners {
 struct StopProfileOptions {
   double deceleration = 3.0;   ///< m/s^2 (positive), target deceleration of SafeStop
   double jerk = 2.0;           ///< m/s^3, bound of SafeStop's jerk (build-up and release)
-  double step_time = 0.1;      ///< s
-  double min_duration = 5.0;   ///< s, the trajectory covers at least this long
+  double stepTime = 0.1;       ///< s
+  double minDuration = 5.0;    ///< s, the trajectory covers at least this long
   double hold = 1.0;           ///< s at standstill after stopping
-  double max_duration = 60.0;  ///< s, cap of the trajectory length
+  double maxDuration = 60.0;   ///< s, cap of the trajectory length
 };
 
 /// SafeStop: comfortable stop along `path` (the current lane's centre line, in the direction of
@@ -26,7 +26,7 @@ struct StopProfileOptions {
 Trajectory safeStop(const EgoState& ego, const std::vector<Eigen::Vector2d>& path,
                     const StopProfileOptions& options = {});
 
-/// EmergencyStop: the vehicle's maximum deceleration (VehicleParameters::emergency_*), built
+/// EmergencyStop: the vehicle's maximum deceleration (VehicleParameters::emergency*), built
 /// up with the emergency jerk and held until standstill.
 Trajectory emergencyStop(const EgoState& ego, const std::vector<Eigen::Vector2d>& path,
                          const VehicleParameters& vehicle, const StopProfileOptions& options = {});

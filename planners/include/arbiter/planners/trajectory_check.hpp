@@ -18,15 +18,15 @@ struct CheckTolerances {
   double acceleration = 0.3;    ///< m/s^2 (finite differences of speed)
   double jerk = 0.5;            ///< m/s^3 (finite differences of acceleration)
   double curvature = 0.01;      ///< 1/m
-  double lateral_acceleration = 0.15;  ///< m/s^2
+  double lateralAcceleration = 0.15;  ///< m/s^2
 };
 
 struct CheckReport {
   bool ok() const { return violations.empty(); }
   std::vector<std::string> violations;  ///< one line each: what, at which time, by how much
-  double min_bound_clearance = 0.0;     ///< m, smallest distance of a footprint corner to a bound
-  double min_leader_distance = 0.0;     ///< m, bumper to bumper (infinity without leaders)
-  double max_lateral_acceleration = 0.0;
+  double minBoundClearance = 0.0;       ///< m, smallest distance of a footprint corner to a bound
+  double minLeaderDistance = 0.0;       ///< m, bumper to bumper (infinity without leaders)
+  double maxLateralAcceleration = 0.0;
 };
 
 /// Checks time steps, kinematic consistency (positions against heading and speed), speed,

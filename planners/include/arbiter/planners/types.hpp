@@ -11,21 +11,21 @@
 namespace arbiter::planners {
 
 /// Vehicle shape and limits. The trajectory's reference point is the centre of the vehicle's
-/// bounding box; the footprint is covered by `covering_circles` equal circles along its axis.
+/// bounding box; the footprint is covered by `coveringCircles` equal circles along its axis.
 struct VehicleParameters {
   double length = 4.8;              ///< m
   double width = 1.9;               ///< m
-  int covering_circles = 3;         ///< circles covering the footprint rectangle
-  double max_speed = 40.0;          ///< m/s, hard bound
-  double max_acceleration = 2.5;    ///< m/s^2, hard bound of the corridor planner
-  double min_acceleration = -6.0;   ///< m/s^2 (negative), hard bound of the corridor planner
-  double max_jerk = 4.0;            ///< m/s^3, longitudinal
-  double max_lateral_jerk = 4.0;    ///< m/s^3, of the lateral offset
-  double max_curvature = 0.2;       ///< 1/m (turning radius 5 m)
-  double max_lateral_acceleration = 3.0;  ///< m/s^2, hard bound (speed in curves)
-  double max_relative_heading = 0.6;      ///< rad, heading against the reference line
-  double emergency_deceleration = 8.0;    ///< m/s^2 (positive), EmergencyStop
-  double emergency_jerk = 40.0;           ///< m/s^3, brake build-up of EmergencyStop
+  int coveringCircles = 3;          ///< circles covering the footprint rectangle
+  double maxSpeed = 40.0;           ///< m/s, hard bound
+  double maxAcceleration = 2.5;     ///< m/s^2, hard bound of the corridor planner
+  double minAcceleration = -6.0;    ///< m/s^2 (negative), hard bound of the corridor planner
+  double maxJerk = 4.0;             ///< m/s^3, longitudinal
+  double maxLateralJerk = 4.0;      ///< m/s^3, of the lateral offset
+  double maxCurvature = 0.2;        ///< 1/m (turning radius 5 m)
+  double maxLateralAcceleration = 3.0;  ///< m/s^2, hard bound (speed in curves)
+  double maxRelativeHeading = 0.6;      ///< rad, heading against the reference line
+  double emergencyDeceleration = 8.0;   ///< m/s^2 (positive), EmergencyStop
+  double emergencyJerk = 40.0;          ///< m/s^3, brake build-up of EmergencyStop
 };
 
 /// Motion state of the ego vehicle (Cartesian, at the reference point).
@@ -64,12 +64,12 @@ struct StopObject {
 };
 
 /// The corridor planner's input. Bounds and reference line run in the direction of travel;
-/// `speed_objective` has one value per reference vertex (speed limit and similar, m/s).
+/// `speedObjective` has one value per reference vertex (speed limit and similar, m/s).
 struct CorridorProblem {
-  std::vector<Eigen::Vector2d> left_bound;
-  std::vector<Eigen::Vector2d> right_bound;
+  std::vector<Eigen::Vector2d> leftBound;
+  std::vector<Eigen::Vector2d> rightBound;
   std::vector<Eigen::Vector2d> reference;
-  std::vector<double> speed_objective;
+  std::vector<double> speedObjective;
   std::vector<ObjectPrediction> leaders;  ///< ACC objects, followed at the time gap
   std::vector<StopObject> stops;          ///< virtual stop objects
   EgoState ego;
