@@ -269,7 +269,9 @@ std::optional<Timing> dwellTiming(const std::vector<ModelTick>& ticks, const arb
     }
   }
   if (changed) return std::nullopt;
-  const double origin = m > 0 ? x[0] : 0.0;
+  // Shift so that no time or since is negative (replay files and traces read better).
+  double origin = 0.0;
+  for (std::size_t v = 0; v < source; ++v) origin = std::min(origin, x[v]);
   Timing out;
   for (std::size_t k = 0; k < m; ++k) out.times.push_back(x[k] - origin);
   for (std::size_t a = 0; a < n; ++a) out.since.push_back(x[sinceVar(a)] - origin);
