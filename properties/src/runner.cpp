@@ -192,9 +192,14 @@ int runProperties(const RunnerOptions& options, const GraphLoader& loader, std::
   const auto start = std::chrono::steady_clock::now();
   for (const auto* p : selected) {
     out << "  " << std::left << std::setw(static_cast<int>(width)) << p->name << "  " << std::flush;
+    PropertyOutcome outcome{p->name, p->rules, PropertyOutcome::Verdict::Skipped, 0, 0.0};
+    const auto record = [&] {
+      if (options.outcomes) options.outcomes->push_back(outcome);
+    };
     if (p->wellFormedOnly && scope.graph && !isWellFormed(*scope.graph)) {
       out << "skipped: needs a well-formed graph (priority root, last option a last resort)\n";
       ++skipped;
+      record();
       continue;
     }
     rc::detail::TestParams params;
@@ -212,10 +217,13 @@ int runProperties(const RunnerOptions& options, const GraphLoader& loader, std::
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - caseStart).count();
     std::ostringstream time;
     time << std::fixed << std::setprecision(2) << seconds << " s";
+    outcome.seconds = seconds;
     if (result.is<rc::detail::SuccessResult>()) {
       const auto& success = result.get<rc::detail::SuccessResult>();
       out << std::right << std::setw(6) << success.numSuccess << " cases  holds  (" << time.str() << ")\n";
       ++held;
+      outcome.verdict = PropertyOutcome::Verdict::Holds;
+      outcome.cases = success.numSuccess;
     } else if (result.is<rc::detail::FailureResult>()) {
       const auto& failure = result.get<rc::detail::FailureResult>();
       out << std::right << std::setw(6) << failure.numSuccess + 1 << " cases  FAILED (" << time.str() << ", "
@@ -235,14 +243,19 @@ int runProperties(const RunnerOptions& options, const GraphLoader& loader, std::
       if (options.maxWidth != 8) out << " --max-width " << options.maxWidth;
       out << "\n";
       ++failed;
+      outcome.verdict = PropertyOutcome::Verdict::Failed;
+      outcome.cases = failure.numSuccess + 1;
     } else if (result.is<rc::detail::GaveUpResult>()) {
       const auto& gaveUp = result.get<rc::detail::GaveUpResult>();
       out << std::right << std::setw(6) << gaveUp.numSuccess << " cases  gave up: " << gaveUp.description << "\n";
       ++skipped;
+      outcome.cases = gaveUp.numSuccess;
     } else {
       out << "error: " << result.get<rc::detail::Error>().description << "\n";
       ++failed;
+      outcome.verdict = PropertyOutcome::Verdict::Failed;
     }
+    record();
   }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out << "summary: " << held << " hold, " << failed << " failed, " << skipped << " skipped (" << std::fixed

@@ -1,7 +1,7 @@
 # Command-line tests: exit codes and output of build/bin/arbiter.
 #   arbiter_cli_test(<name> EXIT <code> [OUTPUT <regex>] [ERROR <regex>] ARGS <arg>...)
 function(arbiter_cli_test name)
-  cmake_parse_arguments(ARG "" "EXIT;OUTPUT;ERROR" "ARGS" ${ARGN})
+  cmake_parse_arguments(ARG "" "EXIT;OUTPUT;ERROR;FILE;CONTENT" "ARGS" ${ARGN})
   # Arguments travel '|'-separated: a ';' would split the -D definition itself.
   list(JOIN ARG_ARGS "|" joined)
   set(defs "-DCOMMAND=$<TARGET_FILE:arbiter>|${joined}" -DEXPECT_EXIT=${ARG_EXIT})
@@ -10,6 +10,9 @@ function(arbiter_cli_test name)
   endif()
   if(DEFINED ARG_ERROR)
     list(APPEND defs "-DEXPECT_ERROR=${ARG_ERROR}")
+  endif()
+  if(DEFINED ARG_FILE)  # a file the command writes, whose text must match CONTENT
+    list(APPEND defs "-DEXPECT_FILE=${ARG_FILE}" "-DEXPECT_CONTENT=${ARG_CONTENT}")
   endif()
   add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND} ${defs} -P ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/expect.cmake)
 endfunction()
@@ -41,5 +44,18 @@ if(TARGET arbiter_verification)
     OUTPUT "compositional \\(one model per arbitrator\\).*UrbanDriving +I3_commitment_respected +holds.*all invariants hold"
     ARGS verify --engine spin --out ${out} ${graphs}/paper-automated-driving.json)
   arbiter_cli_test(export_svg EXIT 0 OUTPUT "<svg.*UrbanDriving" ARGS export --format svg --example experiment)
+  # The safety report: every layer, a claims table, the counterexamples replayed by the kernel.
+  set(report ${CMAKE_CURRENT_BINARY_DIR}/report-out)
+  arbiter_cli_test(report_paper_experiment EXIT 0
+    OUTPUT "I3  holds  commitment respected.*every claim holds; report: [^\n]*paper-experiment.report.md"
+    FILE ${report}/paper-experiment.report.md
+    CONTENT "\\*\\*I5\\*\\* scheme order \\| I5 holds[^|]*\\| holds \\([0-9]+ propert.*Every claim holds.*\\| SafeStop \\| alwaysInvocable, trusted, noThrow \\|"
+    ARGS report --runs 20 --out ${report} ${graphs}/paper-experiment.json)
+  arbiter_cli_test(report_broken EXIT 1 OUTPUT "I2  FAILS  the fallback.*NOT every claim holds"
+    FILE ${report}/broken-safestop-drawn.report.md
+    CONTENT "I2 \\*\\*VIOLATED\\*\\*.*not run \\(--no-spin\\).*broken-safestop-drawn.I2.replay.json`. the kernel shows the violation.*L001 error"
+    ARGS report --no-spin --runs 20 --out ${report} ${graphs}/broken-safestop-drawn.json)
+  arbiter_cli_test(report_bad_runs EXIT 2 ERROR "--runs needs a count from 1 to 1000000, not 'many'"
+    ARGS report --runs many ${graphs}/paper-experiment.json)
   arbiter_cli_test(verify_unknown_engine EXIT 2 ERROR "unknown engine 'nusmv'" ARGS verify --engine nusmv ${graphs}/paper-experiment.json)
 endif()

@@ -1,6 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
 # Script mode: runs COMMAND (a ;-list), checks its exit code and output.
 #   -DCOMMAND="exe|arg|..." -DEXPECT_EXIT=N [-DEXPECT_OUTPUT=regex] [-DEXPECT_ERROR=regex]
+#   [-DEXPECT_FILE=path -DEXPECT_CONTENT=regex]
 string(REPLACE "|" ";" COMMAND "${COMMAND}")
 list(FILTER COMMAND EXCLUDE REGEX "^$")
 execute_process(COMMAND ${COMMAND} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -12,4 +13,13 @@ if(DEFINED EXPECT_OUTPUT AND NOT out MATCHES "${EXPECT_OUTPUT}")
 endif()
 if(DEFINED EXPECT_ERROR AND NOT err MATCHES "${EXPECT_ERROR}")
   message(FATAL_ERROR "stderr does not match '${EXPECT_ERROR}':\n${err}")
+endif()
+if(DEFINED EXPECT_FILE)
+  if(NOT EXISTS "${EXPECT_FILE}")
+    message(FATAL_ERROR "the command did not write ${EXPECT_FILE}")
+  endif()
+  file(READ "${EXPECT_FILE}" content)
+  if(NOT content MATCHES "${EXPECT_CONTENT}")
+    message(FATAL_ERROR "${EXPECT_FILE} does not match '${EXPECT_CONTENT}':\n${content}")
+  endif()
 endif()

@@ -5,7 +5,6 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -41,17 +40,9 @@ struct Format {
 };
 
 Exported svgOf(const arb::GraphStructure& s) {
-  const auto dir = std::filesystem::temp_directory_path();
-  const auto dot = dir / ("arbiter-export-" + std::to_string(::getpid()) + ".dot");
-  const auto svg = dir / ("arbiter-export-" + std::to_string(::getpid()) + ".svg");
-  std::ofstream(dot) << ver::toDot(s);
-  const std::string command = "dot -Tsvg '" + dot.string() + "' -o '" + svg.string() + "' 2>/dev/null";
-  const int rc = std::system(command.c_str());
-  std::filesystem::remove(dot);
-  if (rc != 0) return {false, "Graphviz 'dot' failed or is not installed (Debian package graphviz); --format dot works without it"};
-  auto text = ver::readText(svg);
-  std::filesystem::remove(svg);
-  return {true, text};
+  auto svg = ver::toSvg(s);
+  if (!svg) return {false, "Graphviz 'dot' failed or is not installed (Debian package graphviz); --format dot works without it"};
+  return {true, std::move(*svg)};
 }
 
 const std::vector<Format>& formats() {

@@ -1,5 +1,10 @@
 #include "arbiter/verification/report.hpp"
 
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -117,6 +122,23 @@ std::string toDot(const arb::GraphStructure& s) {
   }
   out << "}\n";
   return out.str();
+}
+
+std::optional<std::string> toSvg(const arb::GraphStructure& structure) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto stem = "arbiter-svg-" + std::to_string(::getpid());
+  const auto dot = dir / (stem + ".dot");
+  const auto svg = dir / (stem + ".svg");
+  std::ofstream(dot) << toDot(structure);
+  const std::string command = "dot -Tsvg '" + dot.string() + "' -o '" + svg.string() + "' 2>/dev/null";
+  const int rc = std::system(command.c_str());
+  std::filesystem::remove(dot);
+  if (rc != 0 || !std::filesystem::exists(svg)) return std::nullopt;
+  std::ifstream in(svg, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::filesystem::remove(svg);
+  return text.str();
 }
 
 }  // namespace arbiter::verification

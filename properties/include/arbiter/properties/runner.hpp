@@ -17,6 +17,15 @@
 
 namespace arbiter::properties {
 
+/// One property's result, for callers that report it (`arbiter report`).
+struct PropertyOutcome {
+  std::string name;
+  std::string rules;  ///< the rules of docs/semantics.md it checks
+  enum class Verdict : std::uint8_t { Holds, Failed, Skipped } verdict = Verdict::Skipped;
+  int cases = 0;      ///< cases run (for a failure: up to and including the failing one)
+  double seconds = 0.0;
+};
+
 struct RunnerOptions {
   int runs = 100;                  ///< cases per property
   std::optional<std::uint64_t> seed;  ///< empty: a random seed (printed)
@@ -27,6 +36,7 @@ struct RunnerOptions {
   int maxWidth = 8;
   bool shrink = true;
   std::optional<bool> progress;    ///< empty: on for runs >= 10000
+  std::vector<PropertyOutcome>* outcomes = nullptr;  ///< when set, one entry per selected property
 };
 
 /// Reads a graph file into a structure; throws std::runtime_error (or std::invalid_argument)

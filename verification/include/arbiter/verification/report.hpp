@@ -2,6 +2,7 @@
 // Machine-readable reports of `arbiter lint` and `arbiter verify` (--json), and the DOT view of
 // a graph (`arbiter export --format dot`).
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,5 +23,9 @@ std::string verifyJson(const arb::GraphStructure& structure, const std::vector<F
 /// behaviors as ellipses with their contracts; edges numbered in option order, dashed when the
 /// option is interruptable, labelled with the weight under a random arbitrator.
 std::string toDot(const arb::GraphStructure& structure);
+
+/// The DOT view rendered to SVG by Graphviz's `dot` (Debian package graphviz); std::nullopt if
+/// `dot` is missing or fails.
+std::optional<std::string> toSvg(const arb::GraphStructure& structure);
 
 }  // namespace arbiter::verification

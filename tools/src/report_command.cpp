@@ -1,0 +1,350 @@
+// `arbiter report GRAPH.json`: the safety report of one graph (docs/safety-argument.md, made
+// concrete). Runs every layer of evidence that applies to a graph file (lint, the SMT proof,
+// SPIN, the RapidCheck properties on the graph), replays every counterexample through the
+// kernel, and writes one Markdown file that says, claim by claim, what holds, by which
+// evidence, under which assumptions, with a picture of the graph.
+
+#include "arbiter/tools/subcommand.hpp"
+
+#if defined(ARBITER_HAVE_VERIFICATION) && defined(ARBITER_HAVE_PROPERTIES)
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "arbiter/properties/generators.hpp"
+#include "arbiter/properties/runner.hpp"
+#include "arbiter/verification/format.hpp"
+#include "arbiter/verification/lint.hpp"
+#include "arbiter/verification/promela.hpp"
+#include "arbiter/verification/replay.hpp"
+#include "arbiter/verification/report.hpp"
+#include "arbiter/verification/smt.hpp"
+
+namespace {
+
+namespace arb = arbiter::arbitration;
+namespace prop = arbiter::properties;
+namespace ver = arbiter::verification;
+namespace tools = arbiter::tools;
+namespace fs = std::filesystem;
+
+constexpr const char* kUsage =
+    "usage: arbiter report GRAPH.json [--out DIR] [--no-spin] [--compositional|--monolithic]\n"
+    "                      [--runs N] [--seed S]\n"
+    "  Runs lint, the SMT proof, SPIN and the RapidCheck properties on the graph, replays every\n"
+    "  counterexample through the kernel, and writes DIR/GRAPH.report.md (with DIR/GRAPH.svg when\n"
+    "  Graphviz is installed, and the counterexamples as replay files). DIR defaults to '.'.\n"
+    "  --no-spin        skip SPIN (graphs with many wide arbitrators take long)\n"
+    "  --runs N         cases per property (default 100); --seed S (default 1)\n"
+    "exit codes: 0 every claim holds, 1 a claim fails or lint found an error, 2 bad input\n";
+
+/// The evidence layers of docs/safety-argument.md, per claim: what the report looks up.
+struct Claim {
+  const char* id;
+  const char* title;
+  const char* rules;
+  const char* unitTests;
+  std::vector<std::string> smtRows;        ///< rows of verifySmt
+  std::vector<std::string> spinInvariant;  ///< SpinResult::invariant values
+  std::vector<std::string> properties;     ///< property names of the runner
+};
+
+const std::vector<Claim>& claims() {
+  static const std::vector<Claim> list{
+      {"I1", "never no decision", "D1, A1, P1, A5, V2, C1, C4", "`RuleD1.*`, `RuleD2.*`, `RuleP1.*`", {"Inv", "I1"}, {"I1"},
+       {"I1_NeverNoDecision"}},
+      {"I2", "the fallback is selected when all else fails, and not shadowed", "P1, A5, V2",
+       "`RuleA5.*`, `RuleA6.*`, `RuleV2.*`", {"I2", "I2-witness"}, {"I2"}, {"I2_FallbackSelected", "I2_FallbackNotShadowed"}},
+      {"I3", "commitment respected", "A2, A3, A4, Q3", "`RuleA4.*`, `RuleA2.*`, `RuleQ3.*`", {"I3"}, {"I3"},
+       {"I3_CommitmentRespected"}},
+      {"I4", "only applicable (and accepted) options are selected", "A3, Q2", "`RuleA3.*`, `RuleQ2.*`, `RuleS2.*`", {"I4"},
+       {"I4"}, {"I4_OnlyApplicableSelected"}},
+      {"I5", "scheme order", "P1, Q2-Q4, R1-R3, K1-K4", "`RuleP1.*`, `RuleQ*.*`, `RuleR*.*`, `RuleK*.*`", {"I5"}, {"I5"},
+       {"I5_PriorityOrder", "I5_SequenceProgress", "I5_CostOrder", "I5_RandomDraws"}},
+      {"I6", "lifecycle", "L1-L4", "`RuleL1.*` ... `RuleL4.*`", {}, {}, {"I6_Lifecycle", "I6_LifecycleStateful"}},
+  };
+  return list;
+}
+
+std::string seconds(double s) {
+  std::ostringstream out;
+  out << std::setprecision(s < 1.0 ? 2 : 3) << s << " s";
+  return out.str();
+}
+
+std::string contractsText(const arb::Contracts& c) {
+  std::vector<std::string> items;
+  if (c.alwaysInvocable) items.emplace_back("alwaysInvocable");
+  if (c.neverCommits) items.emplace_back("neverCommits");
+  if (c.trusted) items.emplace_back("trusted");
+  if (c.noThrow) items.emplace_back("noThrow");
+  std::string out;
+  for (const auto& i : items) out += (out.empty() ? "" : ", ") + i;
+  return out.empty() ? "none" : out;
+}
+
+struct SpinSummary {
+  bool ran = false;
+  std::string error;                           ///< SPIN could not run
+  std::map<std::string, std::string> byClaim;  ///< I1..I5 -> text
+  std::map<std::string, bool> holds;
+  std::vector<std::string> counterexamples;    ///< Markdown lines
+};
+
+SpinSummary runSpinLayer(const arb::GraphStructure& s, const fs::path& out, const std::string& stem, int composition) {
+  SpinSummary summary;
+  std::size_t behaviors = 0;
+  for (const auto& n : s) behaviors += n.kind == arb::NodeKind::Behavior ? 1 : 0;
+  const bool compositional = composition < 0 ? behaviors > ver::kMonolithicBehaviorLimit : composition == 1;
+  ver::SpinVerification result;
+  try {
+    result = ver::verifyWithSpin(s, compositional, {(out / (stem + ".spin")).string(), 300, 20});
+  } catch (const std::exception& e) {
+    summary.error = e.what();
+    return summary;
+  }
+  summary.ran = true;
+  struct Tally {
+    bool holds = true;
+    std::size_t properties = 0;
+    std::uint64_t transitions = 0;
+    std::string failure;
+  };
+  std::map<std::string, Tally> tally;
+  for (const auto& m : result.models) {
+    for (const auto& r : m.results) {
+      auto& t = tally[r.invariant];
+      ++t.properties;
+      t.transitions += r.transitions;
+      if (r.passed) continue;
+      t.holds = false;
+      const std::string what = !r.error.empty() ? "error: " + r.error
+                               : r.expectViolation ? "no run selects the fallback"
+                                                   : "violated";
+      if (t.failure.empty()) t.failure = "`" + r.property + "` " + what + " (model of '" + m.name + "')";
+      if (r.trail.empty() || !r.error.empty()) continue;
+      std::string line = "- SPIN, `" + r.property + "` in the model of '" + m.name + "': ";
+      try {
+        const auto replay = ver::replayOfTrail(m.structure, r);
+        const auto file = stem + ".spin." + m.name + "." + r.property + ".replay.json";
+        std::ofstream(out / file) << ver::writeReplay(replay);
+        bool shown = false;
+        for (const auto& tick : ver::runReplay(replay)) {  // the range itself is the temporary: it lives
+          for (const auto& v : tick.violations) shown = shown || v.invariant == r.invariant;
+        }
+        line += "trail of " + std::to_string(replay.ticks.size()) + " tick(s) in `" + file + "`; " +
+                (shown ? "the kernel shows the violation" : "the kernel does not show it (docs/verification.md)");
+      } catch (const std::exception& e) {
+        line += std::string("no replay: ") + e.what();
+      }
+      summary.counterexamples.push_back(line);
+    }
+  }
+  for (const auto& [id, t] : tally) {
+    summary.holds[id] = t.holds;
+    summary.byClaim[id] = t.holds ? "holds (" + std::to_string(t.properties) + " propert" + (t.properties == 1 ? "y" : "ies") +
+                                        ", " + std::to_string(t.transitions) + " transitions" +
+                                        (compositional ? ", compositional" : "") + ")"
+                                  : "**fails**: " + t.failure;
+  }
+  return summary;
+}
+
+int runReport(tools::Args args) {
+  std::string graphPath;
+  std::string outDir = ".";
+  bool spin = true;
+  int composition = -1;
+  prop::RunnerOptions propertyOptions;
+  propertyOptions.seed = 1;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const auto a = args[i];
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsage;
+      return tools::kExitOk;
+    }
+    if (a == "--no-spin") {
+      spin = false;
+    } else if (a == "--compositional" || a == "--monolithic") {
+      composition = a == "--compositional" ? 1 : 0;
+    } else if (a == "--out" || a == "--runs" || a == "--seed") {
+      if (i + 1 >= args.size()) {
+        std::cerr << "arbiter report: " << a << " needs a value\n";
+        return tools::kExitBadInput;
+      }
+      const std::string v(args[++i]);
+      if (a == "--out") {
+        outDir = v;
+        continue;
+      }
+      char* end = nullptr;
+      const auto number = std::strtoull(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || (a == "--runs" && (number == 0 || number > 1000000))) {
+        std::cerr << "arbiter report: " << a << " needs " << (a == "--runs" ? "a count from 1 to 1000000" : "an integer")
+                  << ", not '" << v << "'\n";
+        return tools::kExitBadInput;
+      }
+      if (a == "--runs") propertyOptions.runs = static_cast<int>(number);
+      if (a == "--seed") propertyOptions.seed = number;
+    } else if (!a.empty() && a[0] == '-') {
+      std::cerr << "arbiter report: unknown option '" << a << "' (see --help)\n";
+      return tools::kExitBadInput;
+    } else if (graphPath.empty()) {
+      graphPath = std::string(a);
+    } else {
+      std::cerr << "arbiter report: one graph file only\n";
+      return tools::kExitBadInput;
+    }
+  }
+  if (graphPath.empty()) {
+    std::cerr << kUsage;
+    return tools::kExitBadInput;
+  }
+  arb::GraphStructure s;
+  try {
+    s = ver::readGraphFile(graphPath);
+  } catch (const ver::FormatError& e) {
+    std::cerr << "arbiter report: " << e.what() << '\n';
+    return tools::kExitBadInput;
+  }
+  const fs::path out(outDir);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) {
+    std::cerr << "arbiter report: cannot create '" << outDir << "': " << ec.message() << '\n';
+    return tools::kExitBadInput;
+  }
+  const std::string stem = fs::path(graphPath).stem().string();
+
+  // The layers.
+  const auto findings = ver::lint(s);
+  std::cout << "arbiter report: '" << s[0].name << "' (" << s.size() << " nodes): lint, SMT" << (spin ? ", SPIN" : "")
+            << ", properties (" << propertyOptions.runs << " cases each)\n";
+  const auto smt = ver::verifySmt(s);
+  std::map<std::string, const ver::CheckResult*> smtRow;
+  for (const auto& r : smt.results) smtRow[r.id] = &r;
+  std::vector<std::string> counterexamples;
+  for (const auto& r : smt.results) {
+    if (!r.counterexample) continue;
+    const auto file = stem + "." + r.id + ".replay.json";
+    const auto replay = ver::replayOf(s, r, fs::absolute(graphPath).string());
+    std::ofstream(out / file) << ver::writeReplay(replay);
+    const auto run = ver::runReplay(replay);  // kept: a range-for over run.front() of a temporary would dangle
+    bool shown = false;
+    for (const auto& v : run.front().violations) shown = shown || v.invariant == r.id;
+    counterexamples.push_back("- SMT, " + r.id + ": " + r.detail + ". One tick in `" + file + "`; " +
+                              (shown ? "the kernel shows the violation" : "the kernel does not show it (docs/verification.md)"));
+  }
+  SpinSummary spinSummary;
+  if (spin) spinSummary = runSpinLayer(s, out, stem, composition);
+  counterexamples.insert(counterexamples.end(), spinSummary.counterexamples.begin(), spinSummary.counterexamples.end());
+
+  std::vector<prop::PropertyOutcome> outcomes;
+  propertyOptions.graph = graphPath;
+  propertyOptions.outcomes = &outcomes;
+  std::ostringstream propertyLog;
+  const int propertyCode = prop::runProperties(
+      propertyOptions, [](const std::string& path) { return ver::readGraphFile(path); }, propertyLog, propertyLog);
+  std::map<std::string, const prop::PropertyOutcome*> propertyByName;
+  for (const auto& o : outcomes) propertyByName[o.name] = &o;
+
+  const auto picture = ver::toSvg(s);
+  if (picture) std::ofstream(out / (stem + ".svg"), std::ios::binary) << *picture;
+  const bool svg = picture.has_value();
+
+  // The report.
+  bool allHold = !ver::hasErrors(findings) && smt.allHold() && propertyCode == 0;
+  std::ostringstream md;
+  md << "# Safety report: '" << s[0].name << "'\n\n"
+     << "Graph file `" << graphPath << "`, " << s.size() << " nodes. Written by `arbiter report`; every claim is an\n"
+     << "invariant of docs/semantics.md (section 11), and docs/safety-argument.md explains the layers of\n"
+     << "evidence. Properties: " << propertyOptions.runs << " cases each, seed " << *propertyOptions.seed << ".\n\n";
+  if (svg) md << "![the graph](" << stem << ".svg)\n\n";
+
+  md << "## Claims\n\n| claim | SMT proof (every state satisfying Inv, every input) | SPIN (every run) | "
+        "properties on this graph (random condition traces) | unit tests of the rules |\n|---|---|---|---|---|\n";
+  for (const auto& c : claims()) {
+    std::string smtText;
+    bool claimHolds = true;
+    for (const auto& id : c.smtRows) {
+      const auto it = smtRow.find(id);
+      if (it == smtRow.end()) continue;
+      const auto& r = *it->second;
+      const bool ok = r.verdict == ver::CheckResult::Verdict::Holds;
+      claimHolds = claimHolds && ok;
+      smtText += (smtText.empty() ? "" : "; ") + id + " " + (ok ? "holds" : "**" + std::string(ver::toString(r.verdict)) + "**") +
+                 " (" + seconds(r.seconds) + ")";
+    }
+    if (c.smtRows.empty()) smtText = "not a one-tick property";
+    std::string spinText = c.spinInvariant.empty() ? "the model has no notifications" : "not run (--no-spin)";
+    if (!c.spinInvariant.empty() && spin && !spinSummary.ran) spinText = "could not run: " + spinSummary.error;
+    for (const auto& id : c.spinInvariant) {
+      const auto it = spinSummary.byClaim.find(id);
+      if (it == spinSummary.byClaim.end()) continue;
+      spinText = it->second;
+      claimHolds = claimHolds && spinSummary.holds[id];
+    }
+    std::string propertyText;
+    for (const auto& name : c.properties) {
+      const auto it = propertyByName.find(name);
+      if (it == propertyByName.end()) continue;
+      const auto& o = *it->second;
+      std::string verdict = o.verdict == prop::PropertyOutcome::Verdict::Holds
+                                ? "holds (" + std::to_string(o.cases) + " cases)"
+                            : o.verdict == prop::PropertyOutcome::Verdict::Failed
+                                ? "**FAILED** (case " + std::to_string(o.cases) + ")"
+                                : std::string(prop::isWellFormed(s) ? "skipped" : "skipped (needs a well-formed graph)");
+      if (o.verdict == prop::PropertyOutcome::Verdict::Failed) claimHolds = false;
+      propertyText += (propertyText.empty() ? "" : "; ") + ("`" + name + "` ") + verdict;
+    }
+    allHold = allHold && claimHolds;
+    std::cout << "  " << std::left << std::setw(4) << c.id << (claimHolds ? "holds  " : "FAILS  ") << c.title << '\n';
+    md << "| **" << c.id << "** " << c.title << (claimHolds ? "" : " — **fails**") << " | " << smtText << " | "
+       << spinText << " | " << propertyText << " | " << c.unitTests << " (rules " << c.rules << ") |\n";
+  }
+  md << "\n" << (allHold ? "**Every claim holds** for this graph under the assumptions below."
+                         : "**Not every claim holds**: see the counterexamples below.")
+     << "\n\n";
+
+  md << "## Counterexamples\n\n";
+  if (counterexamples.empty()) md << "None.\n";
+  for (const auto& line : counterexamples) md << line << '\n';
+  if (!counterexamples.empty()) md << "\nRun one through the kernel with `arbiter replay FILE`: it prints the trace of every tick.\n";
+
+  md << "\n## What the claims assume\n\n"
+     << "**The declared contracts hold.** The checkers assume them; the kernel monitors them at run time and\n"
+     << "records every breach in the decision trace.\n\n| behavior | contracts |\n|---|---|\n";
+  for (const auto& n : s) {
+    if (n.kind == arb::NodeKind::Behavior) md << "| " << n.name << " | " << contractsText(n.contracts) << " |\n";
+  }
+  md << "\n**A well-formed graph** for I1 and I2: the root a priority arbitrator whose last option is a last\n"
+     << "resort (alwaysInvocable, trusted, noThrow). Lint: "
+     << (findings.empty() ? "no findings." : std::to_string(findings.size()) + " finding(s):") << "\n\n";
+  for (const auto& f : findings) md << "- " << f.id << " " << ver::toString(f.severity) << ": " << f.message << '\n';
+  if (!findings.empty()) md << '\n';
+  md << "**Behaviors, estimators and the verifier are arbitrary functions** of the tick's environment: costs are\n"
+     << "free reals (SMT) or free choices (SPIN), a random draw is any applicable candidate. The limits are in\n"
+     << "docs/verification.md (\"Soundness limits\") and docs/safety-argument.md.\n";
+
+  const auto reportFile = out / (stem + ".report.md");
+  std::ofstream(reportFile) << md.str();
+  std::cout << (allHold ? "every claim holds" : "NOT every claim holds") << "; report: " << reportFile.string()
+            << (svg ? " (with " + (out / (stem + ".svg")).string() + ")" : " (no picture: Graphviz 'dot' is missing)")
+            << '\n';
+  return allHold ? tools::kExitOk : tools::kExitCheckFailed;
+}
+
+}  // namespace
+
+ARBITER_SUBCOMMAND(report, "write the safety report of a graph file: every claim, its evidence, its assumptions",
+                   runReport);
+
+#endif
