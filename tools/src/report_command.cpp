@@ -43,7 +43,8 @@ constexpr const char* kUsage =
     "  counterexample through the kernel, and writes DIR/GRAPH.report.md (with DIR/GRAPH.svg when\n"
     "  Graphviz is installed, and the counterexamples as replay files). DIR defaults to '.'.\n"
     "  --no-spin        skip SPIN (graphs with many wide arbitrators take long)\n"
-    "  --runs N         cases per property (default 100); --seed S (default 1)\n"
+    "  --runs N         cases per property (default 100; at 2,000 behaviors 100 cases of all 19\n"
+    "                   properties take about a minute); --seed S (default 1)\n"
     "exit codes: 0 every claim holds, 1 a claim fails or lint found an error, 2 bad input\n";
 
 /// The evidence layers of docs/safety-argument.md, per claim: what the report looks up.
