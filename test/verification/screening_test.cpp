@@ -1,5 +1,6 @@
 // Local screening (docs/verification.md, "Local queries") must never change a verdict: for
-// random graphs, and for encodings with a kernel rule changed (so that I3-I5 can fail too),
+// random graphs, with and without the contracts assumed, and for encodings with a kernel rule
+// changed (so that I3-I5 can fail too),
 // the report with screening equals the report where every invariant is one query on the whole
 // encoding.
 
@@ -46,7 +47,7 @@ TEST(LocalScreening, AgreesWithTheWholeEncoding) {
         *rc::gen::element(ver::Mutation::None, ver::Mutation::IgnoreCommitment, ver::Mutation::IgnoreHysteresis,
                           ver::Mutation::SequenceNoAdvance, ver::Mutation::SelectUnverified, ver::Mutation::NoHold,
                           ver::Mutation::PriorityEveryCandidate);
-    ver::EncodingOptions options{.mutation = mutation, .shrink = false};
+    ver::EncodingOptions options{.mutation = mutation, .assumeContracts = *rc::gen::arbitrary<bool>(), .shrink = false};
     const auto screened = verdicts(ver::verifySmt(structure, options));
     options.localScreening = false;
     const auto whole = verdicts(ver::verifySmt(structure, options));
