@@ -53,7 +53,7 @@ if(TARGET arbiter_verification)
     ARGS report --runs 20 --out ${report} ${graphs}/paper-experiment.json)
   arbiter_cli_test(report_broken EXIT 1 OUTPUT "I2  FAILS  the fallback.*NOT every claim holds"
     FILE ${report}/broken-safestop-drawn.report.md
-    CONTENT "I2 \\*\\*VIOLATED\\*\\*.*not run \\(--no-spin\\).*broken-safestop-drawn.I2.replay.json`. the kernel shows the violation.*L001 error"
+    CONTENT "Nodes drawn in red.*I2 \\*\\*VIOLATED\\*\\*.*not run \\(--no-spin\\).*broken-safestop-drawn.I2.replay.json`. the kernel shows the violation.*L001 error"
     ARGS report --no-spin --runs 20 --out ${report} ${graphs}/broken-safestop-drawn.json)
   arbiter_cli_test(report_bad_runs EXIT 2 ERROR "--runs needs a count from 1 to 1000000, not 'many'"
     ARGS report --runs many ${graphs}/paper-experiment.json)

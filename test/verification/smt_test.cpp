@@ -16,6 +16,7 @@
 
 #include "arbiter/verification/format.hpp"
 #include "arbiter/verification/replay.hpp"
+#include "arbiter/verification/report.hpp"
 #include "arbiter/verification/smt.hpp"
 #include "example_graphs.hpp"
 
@@ -247,6 +248,31 @@ TEST(Smt, CounterexamplesThroughRandomArbitratorsReplay) {
     for (const auto& v : run[0].violations) shown = shown || v.invariant == "I2";
     EXPECT_TRUE(shown) << "the kernel drew differently: " << run[0].trace.summary.str();
   }
+}
+
+}  // namespace
+
+namespace {
+
+// A violation names the arbitrators it concerns, and the DOT view can mark them.
+TEST(Smt, ViolationsNameTheirArbitratorsAndThePictureMarksThem) {
+  const auto s = arb::describe(*arbiter::examples::experimentGraph());
+  const auto report = ver::verifySmt(s, {.mutation = ver::Mutation::NoHold, .shrink = false});
+  const auto i3 = std::find_if(report.results.begin(), report.results.end(), [](const auto& r) { return r.id == "I3"; });
+  ASSERT_NE(i3, report.results.end());
+  ASSERT_EQ(i3->verdict, Verdict::Violated);
+  ASSERT_FALSE(i3->nodes.empty());
+  for (const auto node : i3->nodes) {
+    EXPECT_NE(s[static_cast<std::size_t>(node)].kind, arb::NodeKind::Behavior) << s[static_cast<std::size_t>(node)].name;
+    EXPECT_NE(i3->detail.find("'" + s[static_cast<std::size_t>(node)].name + "'"), std::string::npos) << i3->detail;
+  }
+  const auto dot = ver::toDot(s, {{i3->nodes.front(), "fails: I3"}});
+  const auto line = dot.find("  n" + std::to_string(i3->nodes.front()) + " [");
+  ASSERT_NE(line, std::string::npos);
+  const auto end = dot.find('\n', line);
+  EXPECT_NE(dot.substr(line, end - line).find("fails: I3"), std::string::npos);
+  EXPECT_NE(dot.substr(line, end - line).find("#d01010"), std::string::npos);
+  EXPECT_EQ(ver::toDot(s).find("#d01010"), std::string::npos);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #if defined(ARBITER_HAVE_VERIFICATION) && defined(ARBITER_HAVE_PROPERTIES)
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -98,6 +99,7 @@ struct SpinSummary {
   std::map<std::string, std::string> byClaim;  ///< I1..I5 -> text
   std::map<std::string, bool> holds;
   std::vector<std::string> counterexamples;    ///< Markdown lines
+  std::map<std::int32_t, std::vector<std::string>> failedAt;  ///< model root -> invariants that failed there
 };
 
 SpinSummary runSpinLayer(const arb::GraphStructure& s, const fs::path& out, const std::string& stem, int composition) {
@@ -127,6 +129,7 @@ SpinSummary runSpinLayer(const arb::GraphStructure& s, const fs::path& out, cons
       t.transitions += r.transitions;
       if (r.passed) continue;
       t.holds = false;
+      summary.failedAt[m.node].push_back(r.invariant);
       const std::string what = !r.error.empty() ? "error: " + r.error
                                : r.expectViolation ? "no run selects the fallback"
                                                    : "violated";
@@ -257,7 +260,28 @@ int runReport(tools::Args args) {
   std::map<std::string, const prop::PropertyOutcome*> propertyByName;
   for (const auto& o : outcomes) propertyByName[o.name] = &o;
 
-  const auto picture = ver::toSvg(s);
+  // The picture marks where each failed claim was found: the arbitrators of SMT's
+  // counterexamples, the roots of the SPIN models that failed.
+  std::map<std::int32_t, std::vector<std::string>> found;
+  const auto note = [&](std::int32_t node, const std::string& what) {
+    auto& list = found[node];
+    if (std::find(list.begin(), list.end(), what) == list.end()) list.push_back(what);
+  };
+  for (const auto& r : smt.results) {
+    if (r.verdict != ver::CheckResult::Verdict::Violated) continue;
+    for (const auto node : r.nodes) note(node, r.id + " (SMT)");
+    if (r.nodes.empty()) note(0, r.id + " (SMT)");
+  }
+  for (const auto& [node, ids] : spinSummary.failedAt) {
+    for (const auto& id : ids) note(node, id + " (SPIN)");
+  }
+  ver::NodeMarks marks;
+  for (const auto& [node, list] : found) {
+    std::string text = "fails: ";
+    for (std::size_t k = 0; k < list.size(); ++k) text += (k ? ", " : "") + list[k];
+    marks[node] = text;
+  }
+  const auto picture = ver::toSvg(s, marks);
   if (picture) std::ofstream(out / (stem + ".svg"), std::ios::binary) << *picture;
   const bool svg = picture.has_value();
 
@@ -268,7 +292,10 @@ int runReport(tools::Args args) {
      << "Graph file `" << graphPath << "`, " << s.size() << " nodes. Written by `arbiter report`; every claim is an\n"
      << "invariant of docs/semantics.md (section 11), and docs/safety-argument.md explains the layers of\n"
      << "evidence. Properties: " << propertyOptions.runs << " cases each, seed " << *propertyOptions.seed << ".\n\n";
-  if (svg) md << "![the graph](" << stem << ".svg)\n\n";
+  if (svg) {
+    md << "![the graph](" << stem << ".svg)\n\n";
+    if (!marks.empty()) md << "Nodes drawn in red are where a check failed (see the counterexamples below).\n\n";
+  }
 
   md << "## Claims\n\n| claim | SMT proof (every state satisfying Inv, every input) | SPIN (every run) | "
         "properties on this graph (random condition traces) | unit tests of the rules |\n|---|---|---|---|---|\n";

@@ -75,13 +75,16 @@ std::string verifyJson(const arb::GraphStructure& structure, const std::vector<F
   return doc.dump(2) + "\n";
 }
 
-std::string toDot(const arb::GraphStructure& s) {
+std::string toDot(const arb::GraphStructure& s, const NodeMarks& marks) {
   std::ostringstream out;
   out << "digraph \"" << escape(s.empty() ? std::string("graph") : s[0].name) << "\" {\n"
       << "  rankdir=TB;\n  node [fontname=\"Helvetica\", fontsize=11];\n  edge [fontname=\"Helvetica\", fontsize=9];\n";
   for (std::size_t i = 0; i < s.size(); ++i) {
     const auto& n = s[i];
     std::string label = escape(n.name);
+    const auto mark = marks.find(static_cast<std::int32_t>(i));
+    const std::string marked = mark == marks.end() ? "" : ", color=\"#d01010\", penwidth=2.5, fontcolor=\"#a00000\"";
+    const std::string markLine = mark == marks.end() ? "" : "\\n" + escape(mark->second);
     if (n.kind == arb::NodeKind::Behavior) {
       std::string c;
       const auto add = [&](bool on, const char* name) {
@@ -93,8 +96,8 @@ std::string toDot(const arb::GraphStructure& s) {
       add(n.contracts.noThrow, "no-throw");
       if (!c.empty()) label += "\\n[" + c + "]";
       const bool lastResort = n.contracts.alwaysInvocable && n.contracts.trusted && n.contracts.noThrow;
-      out << "  n" << i << " [shape=ellipse, label=\"" << label << "\""
-          << (lastResort ? ", style=filled, fillcolor=\"#ffe0b0\"" : "") << "];\n";
+      out << "  n" << i << " [shape=ellipse, label=\"" << label << markLine << "\""
+          << (lastResort ? ", style=filled, fillcolor=\"#ffe0b0\"" : "") << marked << "];\n";
     } else {
       label += "\\n" + std::string(arb::toString(n.kind));
       if (n.kind == arb::NodeKind::Cost) {
@@ -106,7 +109,7 @@ std::string toDot(const arb::GraphStructure& s) {
       if (n.kind == arb::NodeKind::Random) label += " seed=" + std::to_string(n.seed);
       const char* shape = n.kind == arb::NodeKind::Sequence ? "cds" : "box";
       out << "  n" << i << " [shape=" << shape << ", style=\"rounded,filled\", fillcolor=\"#dde8ff\", label=\"" << label
-          << "\"];\n";
+          << markLine << "\"" << marked << "];\n";
     }
   }
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -124,12 +127,12 @@ std::string toDot(const arb::GraphStructure& s) {
   return out.str();
 }
 
-std::optional<std::string> toSvg(const arb::GraphStructure& structure) {
+std::optional<std::string> toSvg(const arb::GraphStructure& structure, const NodeMarks& marks) {
   const auto dir = std::filesystem::temp_directory_path();
   const auto stem = "arbiter-svg-" + std::to_string(::getpid());
   const auto dot = dir / (stem + ".dot");
   const auto svg = dir / (stem + ".svg");
-  std::ofstream(dot) << toDot(structure);
+  std::ofstream(dot) << toDot(structure, marks);
   const std::string command = "dot -Tsvg '" + dot.string() + "' -o '" + svg.string() + "' 2>/dev/null";
   const int rc = std::system(command.c_str());
   std::filesystem::remove(dot);

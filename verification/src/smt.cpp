@@ -8,6 +8,7 @@
 
 #include "arbiter/verification/smt.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -867,13 +868,14 @@ z3::expr disjunction(z3::context& ctx, const std::vector<Named>& v) {
   return v.empty() ? ctx.bool_val(false) : z3::mk_or(items);
 }
 
-std::string describeViolation(const z3::model& m, const std::vector<Named>& v) {
+std::string describeViolation(const z3::model& m, const std::vector<Named>& v, std::vector<std::int32_t>& nodes) {
   std::string text;
   for (const auto& n : v) {
     if (m.eval(n.expr, true).is_true()) {
+      if (n.node >= 0 && std::find(nodes.begin(), nodes.end(), n.node) == nodes.end()) nodes.push_back(n.node);
+      if (text.size() > 400) continue;
       if (!text.empty()) text += "; ";
       text += n.description;
-      if (text.size() > 400) break;
     }
   }
   return text;
@@ -998,7 +1000,7 @@ struct Checker {
     solver.add(violation);
     if (solver.check() == z3::sat) {
       const auto model = solver.get_model();
-      ce.detail = describeViolation(model, violations);
+      ce.detail = describeViolation(model, violations, result.nodes);
       ce.randomSelections = enc.randomSelections(model);
     }
     solver.pop();
@@ -1157,7 +1159,7 @@ VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptio
   Checker checker{ctx, enc, base, options, {}};
 
   const auto row = [&](const char* id, const char* title) -> CheckResult& {
-    report.results.push_back(CheckResult{id, title, CheckResult::Verdict::NotChecked, "smt", 0.0, {}, {}});
+    report.results.push_back(CheckResult{id, title, CheckResult::Verdict::NotChecked, "smt", 0.0, {}, {}, {}});
     return report.results.back();
   };
 
@@ -1212,7 +1214,7 @@ VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptio
         if (!settled) {
           const std::string name = structure[static_cast<std::size_t>(fallback)].name;
           checker.run(r, {{shadowed, "with every other behavior as inactive as its contracts allow, the fallback '" + name +
-                                         "' is not selected: it is shadowed"}});
+                                         "' is not selected: it is shadowed", 0}});
         }
       }
     }

@@ -71,6 +71,7 @@ struct CheckResult {
   double seconds = 0.0;
   std::string detail;
   std::optional<Counterexample> counterexample;
+  std::vector<std::int32_t> nodes;  ///< the nodes the violation concerns (its arbitrators), when violated
 };
 
 struct VerifyReport {
