@@ -67,6 +67,10 @@ TEST(Cli, VerifyJson) {
   const auto r = cli("verify --json " + (kGraphs / "paper-experiment.json").string());
   EXPECT_EQ(r.exit, 0) << r.out;
   EXPECT_NE(r.out.find("\"allHold\": true"), std::string::npos) << r.out;
+  // A violation says where: the arbitrators it concerns, by name.
+  const auto broken = cli("verify --json --out " + scratch().string() + " " + (kGraphs / "broken-safestop-nested.json").string());
+  EXPECT_EQ(broken.exit, 1) << broken.out;
+  EXPECT_NE(broken.out.find("\"where\": [\n        \"AutomatedDriving\"\n      ]"), std::string::npos) << broken.out;
 }
 
 TEST(Cli, BadInputIsExitTwoWithThePath) {

@@ -69,6 +69,11 @@ std::string verifyJson(const arb::GraphStructure& structure, const std::vector<F
     j["seconds"] = r.seconds;
     if (!r.detail.empty()) j["detail"] = r.detail;
     if (i < files.size() && !files[i].empty()) j["counterexample"] = files[i];
+    if (!r.nodes.empty()) {
+      Json where = Json::array();
+      for (const auto n : r.nodes) where.push_back(structure[static_cast<std::size_t>(n)].name);
+      j["where"] = where;  // the arbitrators the violation concerns
+    }
     checks.push_back(j);
   }
   doc["checks"] = checks;
