@@ -109,6 +109,8 @@ int runSpinEngine(const std::string& graphPath, const arbiter::arbitration::Grap
   }
   std::cout << "\nSPIN total " << seconds(result.seconds) << '\n';
   bool agree = true;
+  bool smtOnly = false;   // the SMT proof finds a violation SPIN does not
+  bool spinOnly = false;  // the other way round: never for a monolithic model (Engines.* test)
   if (smt) {
     std::cout << "\n" << std::left << std::setw(11) << "invariant" << std::setw(10) << "smt" << std::setw(10) << "spin"
               << "agreement\n";
@@ -125,12 +127,18 @@ int runSpinEngine(const std::string& graphPath, const arbiter::arbitration::Grap
       if (!known || s == spinHolds.end()) continue;
       const bool same = smtHolds == s->second;
       agree = agree && same;
+      if (!same) (smtHolds ? spinOnly : smtOnly) = true;
       std::cout << std::left << std::setw(11) << id << std::setw(10) << (smtHolds ? "holds" : "violated") << std::setw(10)
-                << (s->second ? "holds" : "violated") << (same ? "agree" : "DISAGREE") << '\n';
+                << (s->second ? "holds" : "violated")
+                << (same ? "agree" : smtHolds ? "DISAGREE (spin only)" : "DISAGREE (smt only)") << '\n';
     }
-    if (!agree) {
-      std::cout << "\nthe engines disagree: a bug in one encoding, or a compositional SPIN check that is incomplete\n"
-                   "for this graph (try --monolithic; docs/verification.md, 'Compositional checking')\n";
+    if (smtOnly) {
+      std::cout << "\nsmt only: the SMT proof checks every state satisfying Inv, SPIN the runs from the initial state;\n"
+                   "the SMT counterexample may start from a state no run reaches (its replay file shows the state)\n";
+    }
+    if (spinOnly) {
+      std::cout << "\nspin only: a bug in one encoding, or a compositional SPIN check that is incomplete for this\n"
+                   "graph (try --monolithic; docs/verification.md, 'Compositional checking')\n";
     }
   }
   const bool ok = allPassed && agree && !ver::hasErrors(findings) && (!smt || smt->allHold());
