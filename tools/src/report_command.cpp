@@ -100,6 +100,7 @@ struct SpinSummary {
   std::map<std::string, bool> holds;
   std::vector<std::string> counterexamples;    ///< Markdown lines
   std::map<std::int32_t, std::vector<std::string>> failedAt;  ///< model root -> invariants that failed there
+  bool compositional = false;
 };
 
 SpinSummary runSpinLayer(const arb::GraphStructure& s, const fs::path& out, const std::string& stem, int composition) {
@@ -115,6 +116,7 @@ SpinSummary runSpinLayer(const arb::GraphStructure& s, const fs::path& out, cons
     return summary;
   }
   summary.ran = true;
+  summary.compositional = compositional;
   struct Tally {
     bool holds = true;
     std::size_t properties = 0;
@@ -314,11 +316,16 @@ int runReport(tools::Args args) {
     if (c.smtRows.empty()) smtText = "not a one-tick property";
     std::string spinText = c.spinInvariant.empty() ? "the model has no notifications" : "not run (--no-spin)";
     if (!c.spinInvariant.empty() && spin && !spinSummary.ran) spinText = "could not run: " + spinSummary.error;
+    const bool smtHolds = claimHolds && !c.smtRows.empty();
     for (const auto& id : c.spinInvariant) {
       const auto it = spinSummary.byClaim.find(id);
       if (it == spinSummary.byClaim.end()) continue;
       spinText = it->second;
       claimHolds = claimHolds && spinSummary.holds[id];
+      if (!spinSummary.holds[id] && smtHolds && spinSummary.compositional) {
+        spinText += " (the SMT proof holds: the compositional check is incomplete for some graphs, "
+                    "docs/verification.md, 'Compositional checking'; try --monolithic)";
+      }
     }
     std::string propertyText;
     for (const auto& name : c.properties) {
