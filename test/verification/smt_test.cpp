@@ -276,3 +276,34 @@ TEST(Smt, ViolationsNameTheirArbitratorsAndThePictureMarksThem) {
 }
 
 }  // namespace
+
+namespace {
+
+// Bug: the run-time shadow check took any fault of a behavior without noThrow as "as inactive
+// as its contracts allow"; the proof's favourable inputs make its command throw. A behavior
+// whose commitment throws still hands out an accepted command, so nothing is shadowed here.
+TEST(Replay, ShadowCheckUsesTheProofsFavourableInputs) {
+  const auto s = ver::parseGraph(R"({"format": "arbiter-graph", "version": 1, "root": {
+      "name": "Root", "kind": "priority", "options": [
+        {"name": "B", "kind": "behavior", "contracts": ["alwaysInvocable", "trusted"]},
+        {"name": "F", "kind": "behavior", "contracts": ["alwaysInvocable", "trusted", "noThrow"]}]}})");
+  const auto report = ver::verifySmt(s);
+  for (const auto& r : report.results) {
+    if (r.id == "I2") {
+      EXPECT_EQ(r.verdict, Verdict::Holds) << r.detail;
+    }
+  }
+  ver::ReplayFile replay;
+  replay.structure = s;
+  replay.state = ver::initialState(s);
+  arb::AbstractInputs in;
+  in.nodes.resize(s.size());
+  in.nodes[1] = {.invocation = true, .commitment = false, .accepted = false, .cost = 0.0, .fault = arb::Fault::CommitmentThrows};
+  in.nodes[2] = {.invocation = true, .commitment = true, .accepted = true, .cost = 0.0, .fault = arb::Fault::None};
+  replay.ticks.push_back({0.0, in});
+  const auto run = ver::runReplay(replay);
+  ASSERT_EQ(run.size(), 1u);
+  for (const auto& v : run[0].violations) EXPECT_NE(v.invariant, "I2") << v.message;
+}
+
+}  // namespace

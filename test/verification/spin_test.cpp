@@ -196,6 +196,50 @@ TEST_F(Spin, TrailsWithDwellTimesReplayInTheKernel) {
   EXPECT_GT(dwellDecisions, 0u);
 }
 
+// A hand-made trail of Root = priority(C = cost{A, B} with a dwell time, SafeStop): C selects A
+// in tick 0; in the ticks after it, A is applicable and held by the dwell (`held`) or not
+// because the dwell has expired. Returns the replay's times and the since of C's activation.
+std::vector<double> dwellReplayTimes(double minDwell, const std::vector<bool>& held) {
+  arb::GraphStructure s(5);
+  s[0] = {"Root", arb::NodeKind::Priority, -1, -1, 0, {1, 4}, {}, 1.0, {}, 0.0, 0.0, 0};
+  s[1] = {"C", arb::NodeKind::Cost, 0, 0, 1, {2, 3}, arb::OptionFlag::Interruptable, 1.0, {}, 0.0, minDwell, 0};
+  s[2] = {"A", arb::NodeKind::Behavior, 1, 0, 2, {}, arb::OptionFlag::Interruptable, 1.0, {}, 0.0, 0.0, 0};
+  s[3] = {"B", arb::NodeKind::Behavior, 1, 1, 2, {}, arb::OptionFlag::Interruptable, 1.0, {}, 0.0, 0.0, 0};
+  s[4] = {"SafeStop", arb::NodeKind::Behavior, 0, 1, 1, {}, {}, 1.0, arb::Contracts::lastResort(), 0.0, 0.0, 0};
+  SpinResult trail;
+  trail.property = "hand-made";
+  for (std::size_t k = 0; k <= held.size(); ++k) {
+    ModelTick t;
+    t.before.rootInControl = k > 0;
+    t.before.activeOption = {k > 0 ? 0 : -1, k > 0 ? 0 : -1, -1, -1, -1};
+    t.inputs.assign(5, arb::LeafInputs{});
+    t.inputs[2].invocation = true;
+    t.selected = {0, 0, -1, -1, -1};
+    t.evaluated = {true, true, true, k == 0 || !held[k - 1], false};
+    t.dwell.assign(5, false);
+    t.dwell[1] = k > 0 && held[k - 1];
+    t.winner = 2;
+    trail.trail.push_back(t);
+  }
+  const auto replay = replayOfTrail(s, trail);
+  std::vector<double> times;
+  for (const auto& tick : replay.ticks) times.push_back(tick.time);
+  return times;
+}
+
+// Bugs in the dwell timing of trail replays: a fixed gap between ticks allowed at most 15 held
+// ticks after an activation, and "expired" (t - since >= minDwell) was met only up to rounding.
+TEST(SpinReplay, DwellTimesHoldForLongRunsAndExpireExactly) {
+  const auto longRun = dwellReplayTimes(0.5, std::vector<bool>(17, true));
+  ASSERT_EQ(longRun.size(), 18u);
+  for (std::size_t k = 1; k < longRun.size(); ++k) {
+    EXPECT_LE(longRun[k - 1], longRun[k]);
+    EXPECT_LT(longRun[k] - longRun[0], 0.5) << "tick " << k;  // still within the dwell
+  }
+  const auto expired = dwellReplayTimes(0.9, {false, false, false});
+  for (std::size_t k = 1; k < expired.size(); ++k) EXPECT_GE(expired[k] - expired[0], 0.9) << "tick " << k;
+}
+
 TEST(SpinOutput, MalformedLinesAreNamed) {
   const auto s = experiment();
   EXPECT_THROW(parseModelOutput("ARBITER tick=0;root=0;winner=x", s), std::invalid_argument);

@@ -54,8 +54,10 @@ std::vector<RuntimeViolation> checkTick(const arb::GraphStructure& s, const arb:
       for (std::size_t i = 0; i < s.size(); ++i) {
         if (s[i].kind != arb::NodeKind::Behavior || static_cast<std::int32_t>(i) == fallback) continue;
         const auto& v = inputs.nodes[i];
+        // As the proof's favourable inputs (smt.cpp, favourableInput): a behavior that may throw
+        // has its command throw; any other fault leaves its command to be handed out.
         minimal = minimal && v.invocation == s[i].contracts.alwaysInvocable && !v.commitment && !v.accepted &&
-                  (v.fault == arb::Fault::None) == s[i].contracts.noThrow;
+                  v.fault == (s[i].contracts.noThrow ? arb::Fault::None : arb::Fault::CommandThrows);
       }
       const auto& f = inputs.nodes[static_cast<std::size_t>(fallback)];
       // The fallback as ready as its contracts allow: committed unless it never commits.
@@ -172,12 +174,15 @@ bool matchRandomDraws(ReplayFile& replay, const std::vector<std::vector<std::int
   // arbitrator's draws depend on its own generator only, but whether it is evaluated, and among
   // which candidates, can depend on the others).
   auto state = replay.state;
-  for (int pass = 0; pass < 4; ++pass) {
-    bool allMatched = true;
+  const auto allMatch = [&] {
     for (const auto node : nodes) {
-      if (matches(state, node)) continue;
-      allMatched = false;
-      bool found = false;
+      if (!matches(state, node)) return false;
+    }
+    return true;
+  };
+  for (int pass = 0; pass < 4 && !allMatch(); ++pass) {
+    for (const auto node : nodes) {
+      bool found = matches(state, node);
       for (int j = 0; j < attempts && !found; ++j) {
         std::uint64_t candidate = static_cast<std::uint64_t>(j) * 0x9e3779b97f4a7c15ULL + node;
         state.rng[node] = arb::splitmix64(candidate);
@@ -185,12 +190,10 @@ bool matchRandomDraws(ReplayFile& replay, const std::vector<std::vector<std::int
       }
       if (!found) return false;
     }
-    if (allMatched) {
-      replay.state = state;
-      return true;
-    }
   }
-  return false;
+  if (!allMatch()) return false;
+  replay.state = state;
+  return true;
 }
 
 }  // namespace arbiter::verification

@@ -1236,7 +1236,8 @@ VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptio
       const std::string name = structure[static_cast<std::size_t>(fallback)].name;
       checker.run(r, {{enc.fix(enc.idleTick(fallback)) && *enc.node(fallback).onNew, "fallback selected"}}, true);
       if (r.verdict == CheckResult::Verdict::Holds) {
-        r.detail = "'" + name + "' is selected in the first tick when every other behavior is as inactive as its contracts allow";
+        r.detail = "'" + name + "' can be selected in the first tick, every other behavior as inactive as its contracts "
+                   "allow (with some draws of the random arbitrators, if any)";
       } else {
         checker.run(r, {{*enc.node(fallback).onNew, "fallback selected"}}, true);
         if (r.verdict == CheckResult::Verdict::Holds) r.detail = "'" + name + "' is selected in some tick";

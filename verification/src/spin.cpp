@@ -209,7 +209,7 @@ namespace {
 /// the trail's free dwell choices: for a cost arbitrator with a dwell time d that is in
 /// control before tick k, the model held its option by the dwell (dw = 2), so t_k - since < d,
 /// or skipped the dwell although the option was applicable (the dwell had expired), so
-/// t_k - since >= d. `since` is the time of the tick that began the current activation, or a
+/// t_k - since >= d (each with a small margin). `since` is the time of the tick that began the current activation, or a
 /// free initial value. Difference constraints, solved by Bellman-Ford; std::nullopt if none.
 struct Timing {
   std::vector<double> times;
@@ -231,8 +231,11 @@ std::optional<Timing> dwellTiming(const std::vector<ModelTick>& ticks, const arb
   for (const auto& info : s) {
     if (info.kind == arb::NodeKind::Cost && info.minDwell > 0.0) smallest = std::min(smallest, info.minDwell);
   }
-  const double gap = smallest / 16.0;        // between consecutive ticks
-  const double strict = smallest / 1024.0;   // for "<"
+  // Margins: "<" and ">=" each by `strict`, so that the kernel's double comparisons agree
+  // after rounding; consecutive ticks `gap` apart, small enough that any number of ticks fits
+  // inside one dwell time.
+  const double strict = smallest / 1024.0;
+  const double gap = strict / static_cast<double>(m + 1);
   for (std::size_t k = 0; k + 1 < m; ++k) edges.push_back({k + 1, k, -gap});  // t_k - t_{k+1} <= -gap
   for (std::size_t a = 0; a < n; ++a) {
     const auto& info = s[a];
@@ -249,7 +252,7 @@ std::optional<Timing> dwellTiming(const std::vector<ModelTick>& ticks, const arb
         if (ticks[k].dwell[a]) {
           edges.push_back({start, k, d - strict});  // t_k - since <= d - strict
         } else if (!heldByCommitment && (in.invocation || in.commitment)) {
-          edges.push_back({k, start, -d});  // since - t_k <= -d
+          edges.push_back({k, start, -d - strict});  // since - t_k <= -(d + strict)
         }
       }
       const auto after = k + 1 < m ? ticks[k + 1].before.activeOption[a] : option;
