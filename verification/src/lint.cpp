@@ -56,6 +56,17 @@ std::int32_t fallbackOf(const arb::GraphStructure& s) {
   return s[static_cast<std::size_t>(i)].kind == arb::NodeKind::Behavior ? i : -1;
 }
 
+arb::LeafInputs favourableInput(const arb::GraphStructure& s, std::size_t leaf, std::int32_t fallback) {
+  const auto& c = s[leaf].contracts;
+  const bool isFallback = static_cast<std::int32_t>(leaf) == fallback;
+  arb::LeafInputs v;
+  v.invocation = isFallback || c.alwaysInvocable;
+  v.commitment = isFallback && !c.neverCommits;
+  v.accepted = isFallback;
+  v.fault = isFallback || c.noThrow ? arb::Fault::None : arb::Fault::CommandThrows;
+  return v;
+}
+
 std::vector<Finding> lint(const arb::GraphStructure& s) {
   std::vector<Finding> out;
   if (s.empty()) {

@@ -50,19 +50,15 @@ std::vector<RuntimeViolation> checkTick(const arb::GraphStructure& s, const arb:
       out.push_back({"I2", "every option of the root before the last fails, yet the fallback " + name(fallback) +
                                " is not selected (" + t.summary.str() + ")"});
     } else if (t.selectedLeaf != fallback) {
+      // The proof's favourable inputs (lint.hpp, favourableInput), conditions, verdict and fault.
       bool minimal = true;
       for (std::size_t i = 0; i < s.size(); ++i) {
-        if (s[i].kind != arb::NodeKind::Behavior || static_cast<std::int32_t>(i) == fallback) continue;
+        if (s[i].kind != arb::NodeKind::Behavior) continue;
         const auto& v = inputs.nodes[i];
-        // As the proof's favourable inputs (smt.cpp, favourableInput): a behavior that may throw
-        // has its command throw; any other fault leaves its command to be handed out.
-        minimal = minimal && v.invocation == s[i].contracts.alwaysInvocable && !v.commitment && !v.accepted &&
-                  v.fault == (s[i].contracts.noThrow ? arb::Fault::None : arb::Fault::CommandThrows);
+        const auto want = favourableInput(s, i, fallback);
+        minimal = minimal && v.invocation == want.invocation && v.commitment == want.commitment &&
+                  v.accepted == want.accepted && v.fault == want.fault;
       }
-      const auto& f = inputs.nodes[static_cast<std::size_t>(fallback)];
-      // The fallback as ready as its contracts allow: committed unless it never commits.
-      const bool commits = !s[static_cast<std::size_t>(fallback)].contracts.neverCommits;
-      minimal = minimal && f.invocation && f.commitment == commits && f.accepted && f.fault == arb::Fault::None;
       if (minimal) {
         out.push_back({"I2", "every behavior but the fallback is as inactive as its contracts allow, yet " +
                                  (t.selectedLeaf >= 0 ? name(t.selectedLeaf) : std::string("nothing")) +

@@ -503,19 +503,9 @@ class Encoding {
                  "' is not selected", 0}};
   }
 
-  /// The inputs most favourable to the fallback, for one behavior: every other behavior as
-  /// inactive as its contracts allow, the fallback as ready as its contracts allow (committed
-  /// unless it declares neverCommits: inputs that break a contract would make the shadow check
-  /// vacuous).
+  /// The inputs most favourable to the fallback, for one behavior (lint.hpp).
   [[nodiscard]] arb::LeafInputs favourableInput(std::size_t leaf, std::int32_t fallback) const {
-    const auto& c = s_[leaf].contracts;
-    const bool isFallback = static_cast<std::int32_t>(leaf) == fallback;
-    arb::LeafInputs v;
-    v.invocation = isFallback || c.alwaysInvocable;
-    v.commitment = isFallback && !c.neverCommits;
-    v.accepted = isFallback;
-    v.fault = isFallback || c.noThrow ? arb::Fault::None : arb::Fault::CommandThrows;
-    return v;
+    return verification::favourableInput(s_, leaf, fallback);
   }
 
   /// Under the favourable inputs a behavior other than the fallback is applicable and

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "arbiter/arbitration/describe.hpp"
+#include "arbiter/arbitration/abstract.hpp"
 #include "arbiter/arbitration/trace.hpp"
 
 namespace arbiter::verification {
@@ -43,6 +44,14 @@ std::vector<Finding> lintGraph(arb::Node<Env, Cmd>& root) {
 /// The designated fallback F: the root's last option, or, if that is an arbitrator, the
 /// behavior reached by following last options down from it. -1 if the root has no options.
 std::int32_t fallbackOf(const arb::GraphStructure& structure);
+
+/// The inputs most favourable to the fallback (I2, "not shadowed"), for behavior `leaf`: every
+/// other behavior as inactive as its contracts allow (invocable only if alwaysInvocable, not
+/// committed, rejected, its command throwing unless noThrow), the fallback as ready as its
+/// contracts allow (invocable, committed unless neverCommits, accepted, no fault). Inputs that
+/// broke a contract would make the shadow check vacuous. The SMT proof quantifies over the
+/// states under these inputs; the run-time check (replay.hpp, checkTick) recognises them.
+arb::LeafInputs favourableInput(const arb::GraphStructure& structure, std::size_t leaf, std::int32_t fallback);
 
 /// A last resort per section 7: always invocable, trusted and no-throw.
 bool isLastResort(const arb::NodeInfo& node) noexcept;
