@@ -18,3 +18,11 @@ arbiter_module(planners SOURCES
 # Include directories of an imported target are SYSTEM, so Ipopt's warnings do not trip -Werror.
 # geometry provides the collision checks of EvadeObject (FCL stays inside geometry).
 target_link_libraries(arbiter_planners PUBLIC Eigen3::Eigen arbiter::geometry PRIVATE PkgConfig::IPOPT)
+
+# OMPL (parking paths) stays inside src/parking.cpp, included as SYSTEM: its headers are not clean
+# under -Wconversion (PITFALLS.md). find_package(ompl) gives variables, not a target; OMPL links
+# libboost_filesystem without depending on it, hence libboost-filesystem-dev in the package list.
+find_package(ompl REQUIRED)
+target_sources(arbiter_planners PRIVATE src/parking.cpp)
+target_include_directories(arbiter_planners SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(arbiter_planners PRIVATE ${OMPL_LIBRARIES})

@@ -1,0 +1,67 @@
+#pragma once
+// Situation analysis shared by the behaviors: where the ego is, which lanes it can change to,
+// the gaps on a lane, the objects a corridor must respect. Pure functions of the snapshot.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "arbiter/behaviors/command.hpp"
+#include "arbiter/behaviors/environment.hpp"
+#include "arbiter/behaviors/parameters.hpp"
+#include "arbiter/geometry/collision.hpp"
+#include "arbiter/geometry/corridor.hpp"
+
+namespace arbiter::behaviors {
+
+/// The directed lanelet under the pose whose direction matches its heading; route lanelets are
+/// preferred. nullopt off the drivable lanelets.
+std::optional<LaneletRef> locateEgo(const DrivingMap& map, const geometry::Route* route, const Pose2& pose,
+                                    double maxHeadingError = 0.8);
+
+/// Highway-class lanelets: Lanelet2 subtype "highway", CommonRoad types highway,
+/// mainCarriageWay, accessRamp, exitRamp, interstate (and a `highway=yes` attribute).
+bool isHighway(const geometry::Lanelet& lanelet);
+bool isHighway(const Environment& env, LaneletRef ref);
+
+/// The same-direction neighbour on that side across which the rules allow a lane change and that
+/// cars may use.
+std::optional<LaneletRef> changeTarget(const geometry::LaneletMap& map, LaneletRef from, geometry::Side side);
+
+/// The lane through `ref` as a corridor: from `behind` metres before the ego along the first
+/// vehicle successors, `length` metres long (no route needed).
+geometry::Corridor laneAround(const Environment& env, LaneletRef ref, double length = 150.0, double behind = 30.0);
+
+/// The whole ego footprint lies inside the union of the lane's lanelets and their predecessors.
+bool footprintInLane(const Environment& env, const std::vector<LaneletRef>& lane);
+/// The ego's centre lies inside one of the lanelets.
+bool centreInLane(const Environment& env, const std::vector<LaneletRef>& lane);
+
+/// Leader and follower of the ego on a lane (geometry::laneGaps at the snapshot's time).
+geometry::LaneGaps gapsOn(const Environment& env, const geometry::Corridor& lane);
+
+struct GapVerdict {
+  bool safe = false;
+  std::string why;  ///< e.g. "gap ahead 6.2 m < 8.0 m" or "safe: ahead 24 m / 5.1 s, behind 30 m"
+};
+/// PAPER.md's gap test: leader and follower farther than the minimum distances and TTCs (each
+/// threshold multiplied by `fraction`: 1 to accept, GapAcceptance::abortFraction to abort).
+GapVerdict judgeGap(const geometry::LaneGaps& gaps, const GapAcceptance& acceptance, double egoSpeed,
+                    double fraction = 1.0);
+
+/// Objects a corridor command must respect: those whose prediction enters the corridor ahead of
+/// the ego within the planner's horizon (moving or not). `role` is their role in the command.
+std::vector<RelevantObject> objectsInCorridor(const Environment& env, const geometry::Corridor& corridor,
+                                              ObjectRole role, double horizon = 5.0);
+
+/// The ego's arc length on a corridor's reference line.
+double egoArcLength(const Environment& env, const geometry::Corridor& corridor);
+
+/// Lane changes still needed from the ego's lanelet (0 when not on the route or no route).
+int laneChangesNeededHere(const Environment& env);
+
+/// The side of a lane change that reduces the lane changes the route needs (nullopt: none needed
+/// or none possible from here).
+std::optional<geometry::Side> neededChangeSide(const Environment& env);
+
+}  // namespace arbiter::behaviors

@@ -1,0 +1,108 @@
+#include "corridor_planning.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+
+#include "arbiter/planners/geometry_adapter.hpp"
+
+namespace arbiter::behaviors::detail {
+
+namespace {
+
+auto tie(const planners::VehicleParameters& v) {
+  return std::tie(v.length, v.width, v.coveringCircles, v.maxSpeed, v.maxAcceleration, v.minAcceleration, v.maxJerk,
+                  v.maxLateralJerk, v.maxCurvature, v.maxLateralAcceleration, v.maxRelativeHeading);
+}
+
+bool isLeaderRole(ObjectRole role) { return role == ObjectRole::Leader || role == ObjectRole::TargetLeader; }
+
+/// The part of a trajectory from `now` on (the first kept sample is the last one not after now).
+planners::Trajectory fromNow(const planners::Trajectory& t, double now) {
+  planners::Trajectory out;
+  std::size_t first = 0;
+  while (first + 1 < t.points.size() && t.points[first + 1].time <= now + 1e-9) ++first;
+  out.points.assign(t.points.begin() + static_cast<std::ptrdiff_t>(first), t.points.end());
+  return out;
+}
+
+}  // namespace
+
+void CorridorPlanning::forget() {
+  previous_.reset();
+  if (planner_) planner_->resetWarmStart();
+}
+
+bool CorridorPlanning::reusable(const Environment& env, const Command& command, const std::vector<Id>& leaders,
+                                const std::vector<std::string>& stops) const {
+  if (replanPeriod_ <= 0.0 || !previous_) return false;
+  const Previous& p = *previous_;
+  if (env.time - p.time >= replanPeriod_ - 1e-9 || env.time < p.time) return false;
+  const auto& c = command.corridor->corridor;
+  if (c.lanelets != p.lanelets || c.targetLanelets != p.targetLanelets || leaders != p.leaders || stops != p.stops ||
+      command.corridor->speedCap != p.speedCap) {
+    return false;
+  }
+  // The ego must still be on the plan: close to the planned state at this time.
+  const auto rest = fromNow(p.trajectory, env.time);
+  if (rest.points.size() < 10) return false;
+  const auto& q = rest.points.front();
+  const double dx = q.position.x() - env.ego.pose.position.x;
+  const double dy = q.position.y() - env.ego.pose.position.y;
+  return std::hypot(dx, dy) < 0.5 && std::abs(q.speed - env.ego.speed) < 0.5 && std::abs(q.time - env.time) < 0.11;
+}
+
+void CorridorPlanning::plan(const Environment& env, Command& command) {
+  command.plan = PlanInfo{};
+  command.plan.planner = "ipopt corridor";
+  command.trajectory.points.clear();
+  if (!command.corridor) {
+    command.plan.message = "no corridor";
+    return;
+  }
+  const CorridorCommand& cc = *command.corridor;
+  std::vector<Id> leaderIds;
+  for (const auto& o : cc.objects) {
+    if (isLeaderRole(o.role)) leaderIds.push_back(o.id);
+  }
+  std::vector<std::string> stopIds;
+  for (const auto& s : cc.stops) stopIds.push_back(s.stop.id);
+
+  if (reusable(env, command, leaderIds, stopIds)) {
+    command.trajectory = fromNow(previous_->trajectory, env.time);
+    command.plan.ok = true;
+    command.plan.reused = true;
+    command.plan.status = "reused";
+    return;
+  }
+
+  planners::CorridorProblem problem = planners::toCorridorProblem(cc.corridor, env.plannerEgo());
+  if (cc.speedCap) {
+    for (double& v : problem.speedObjective) v = std::min(v, std::max(0.0, *cc.speedCap));
+  }
+  for (const Id id : leaderIds) {
+    const auto it = std::find_if(env.predicted.begin(), env.predicted.end(), [&](const auto& o) { return o.id == id; });
+    if (it != env.predicted.end()) problem.leaders.push_back(planners::toObjectPrediction(*it, env.time));
+  }
+  for (const auto& s : cc.stops) problem.stops.push_back(s.stop);
+
+  if (!planner_ || tie(plannerVehicle_) != tie(env.vehicle.limits)) {
+    plannerVehicle_ = env.vehicle.limits;
+    planner_ = std::make_unique<planners::CorridorPlanner>(plannerVehicle_, options_);
+  }
+  const planners::PlanResult result = planner_->plan(problem);
+  command.plan.status = result.ipoptStatusName.empty() ? planners::toString(result.status) : result.ipoptStatusName;
+  command.plan.iterations = result.iterations;
+  if (!result.ok() || !result.trajectory) {
+    command.plan.message = result.message.empty() ? planners::toString(result.status) : result.message;
+    previous_.reset();
+    planner_->resetWarmStart();
+    return;
+  }
+  command.plan.ok = true;
+  command.trajectory = *result.trajectory;
+  previous_ = Previous{command.trajectory, cc.corridor.lanelets, cc.corridor.targetLanelets, leaderIds, stopIds,
+                       cc.speedCap, env.time};
+}
+
+}  // namespace arbiter::behaviors::detail

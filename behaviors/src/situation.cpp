@@ -1,0 +1,176 @@
+#include "arbiter/behaviors/situation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace arbiter::behaviors {
+
+namespace {
+
+std::string format(const char* fmt, double a, double b) {
+  char buffer[96];
+  std::snprintf(buffer, sizeof buffer, fmt, a, b);
+  return buffer;
+}
+
+}  // namespace
+
+std::optional<LaneletRef> locateEgo(const DrivingMap& map, const geometry::Route* route, const Pose2& pose,
+                                    double maxHeadingError) {
+  if (!std::isfinite(pose.position.x) || !std::isfinite(pose.position.y) || !std::isfinite(pose.yaw)) {
+    return std::nullopt;
+  }
+  return map.locator().locate(pose, route, maxHeadingError);
+}
+
+bool isHighway(const geometry::Lanelet& lanelet) {
+  const std::string& t = lanelet.subtype;
+  if (t == "highway" || t == "mainCarriageWay" || t == "accessRamp" || t == "exitRamp" || t == "interstate") {
+    return true;
+  }
+  const auto it = lanelet.attributes.find("highway");
+  return it != lanelet.attributes.end() && it->second == "yes";
+}
+
+bool isHighway(const Environment& env, LaneletRef ref) {
+  const auto* l = env.map->map().lanelet(ref.id);
+  return l != nullptr && isHighway(*l);
+}
+
+std::optional<LaneletRef> changeTarget(const geometry::LaneletMap& map, LaneletRef from, geometry::Side side) {
+  const geometry::DirectedLanelet* d = map.directed(from);
+  if (d == nullptr) return std::nullopt;
+  const auto& n = side == geometry::Side::Left ? d->leftNeighbour : d->rightNeighbour;
+  if (!n || !n->sameDirection || !n->laneChangeAllowed) return std::nullopt;
+  const geometry::DirectedLanelet* target = map.directed(n->lanelet);
+  if (target == nullptr || !target->lanelet->vehicleAccess) return std::nullopt;
+  return n->lanelet;
+}
+
+geometry::Corridor laneAround(const Environment& env, LaneletRef ref, double length, double behind) {
+  geometry::CorridorOptions options;
+  options.maxLength = length;
+  options.from = env.ego.pose.position;
+  options.behind = behind;
+  return geometry::laneCorridor(env.map->map(), ref, options);
+}
+
+namespace {
+
+std::vector<geometry::Id> laneIds(const Environment& env, const std::vector<LaneletRef>& lane) {
+  std::vector<geometry::Id> ids;
+  if (lane.empty()) return ids;
+  const auto& map = env.map->map();
+  // The rear of the ego may still be in a predecessor of the first lanelet.
+  if (const auto* first = map.directed(lane.front())) {
+    for (const auto& p : first->predecessors) ids.push_back(p.id);
+  }
+  for (const auto& ref : lane) ids.push_back(ref.id);
+  if (const auto* last = map.directed(lane.back())) {
+    for (const auto& s : last->successors) ids.push_back(s.id);
+  }
+  return ids;
+}
+
+}  // namespace
+
+bool footprintInLane(const Environment& env, const std::vector<LaneletRef>& lane) {
+  const auto ids = laneIds(env, lane);
+  if (ids.empty()) return false;
+  return env.map->locator().containsFootprint(ids, env.egoFootprint());
+}
+
+bool centreInLane(const Environment& env, const std::vector<LaneletRef>& lane) {
+  const auto ids = laneIds(env, lane);
+  return std::any_of(ids.begin(), ids.end(),
+                     [&](geometry::Id id) { return env.map->locator().contains(id, env.ego.pose.position); });
+}
+
+geometry::LaneGaps gapsOn(const Environment& env, const geometry::Corridor& lane) {
+  return geometry::laneGaps(lane, env.ego.pose, env.ego.speed, env.vehicle.shape(), env.predicted, env.time);
+}
+
+GapVerdict judgeGap(const geometry::LaneGaps& gaps, const GapAcceptance& a, double egoSpeed, double fraction) {
+  GapVerdict v;
+  if (gaps.leader) {
+    if (gaps.leader->gap < a.minGapAhead * fraction) {
+      v.why = format("gap ahead %.1f m < %.1f m", gaps.leader->gap, a.minGapAhead * fraction);
+      return v;
+    }
+    if (gaps.leader->ttc < a.minTtcAhead * fraction) {
+      v.why = format("TTC ahead %.1f s < %.1f s", gaps.leader->ttc, a.minTtcAhead * fraction);
+      return v;
+    }
+  }
+  if (gaps.follower) {
+    if (gaps.follower->gap < a.minGapBehind * fraction) {
+      v.why = format("gap behind %.1f m < %.1f m", gaps.follower->gap, a.minGapBehind * fraction);
+      return v;
+    }
+    if (gaps.follower->ttc < a.minTtcBehind * fraction) {
+      v.why = format("TTC behind %.1f s < %.1f s", gaps.follower->ttc, a.minTtcBehind * fraction);
+      return v;
+    }
+    const double headway = gaps.follower->objectSpeed > 0.1 ? gaps.follower->gap / gaps.follower->objectSpeed
+                                                             : std::numeric_limits<double>::infinity();
+    if (headway < a.minTimeGapBehind * fraction) {
+      v.why = format("follower headway %.1f s < %.1f s", headway, a.minTimeGapBehind * fraction);
+      return v;
+    }
+  }
+  (void)egoSpeed;
+  v.safe = true;
+  v.why = format("gap safe: ahead %.0f m, behind %.0f m", gaps.leader ? gaps.leader->gap : INFINITY,
+                 gaps.follower ? gaps.follower->gap : INFINITY);
+  return v;
+}
+
+double egoArcLength(const Environment& env, const geometry::Corridor& corridor) {
+  if (corridor.reference.size() < 2) return 0.0;
+  return corridor.reference.project(env.ego.pose.position).s;
+}
+
+std::vector<RelevantObject> objectsInCorridor(const Environment& env, const geometry::Corridor& corridor,
+                                              ObjectRole role, double horizon) {
+  std::vector<RelevantObject> found;
+  if (corridor.reference.size() < 2) return found;
+  const double egoS = egoArcLength(env, corridor);
+  for (const auto& o : env.predicted) {
+    bool relevant = false;
+    for (const auto& state : o.prediction) {
+      if (state.t > env.time + horizon) break;
+      const auto p = corridor.reference.project(state.pose.position);
+      if (p.s <= egoS) continue;  // beside or behind the ego's centre: not to be followed
+      if (p.distance > std::abs(p.lateral) + 0.5 * o.length) continue;  // beyond the corridor's end
+      const auto [left, right] = corridor.lateralLimitsAt(p.s);
+      const double halfWidth = 0.5 * o.width;
+      if (p.lateral - halfWidth <= left && p.lateral + halfWidth >= right) {
+        relevant = true;
+        break;
+      }
+    }
+    if (relevant) found.push_back({o.id, role});
+  }
+  return found;
+}
+
+int laneChangesNeededHere(const Environment& env) {
+  if (!env.route || !env.egoLanelet) return 0;
+  return env.route->laneChangesNeeded(*env.egoLanelet).value_or(0);
+}
+
+std::optional<geometry::Side> neededChangeSide(const Environment& env) {
+  if (!env.route || !env.egoLanelet) return std::nullopt;
+  const auto here = env.route->laneChangesNeeded(*env.egoLanelet);
+  if (!here || *here == 0) return std::nullopt;
+  for (const auto side : {geometry::Side::Left, geometry::Side::Right}) {
+    const auto target = changeTarget(env.map->map(), *env.egoLanelet, side);
+    if (!target) continue;
+    const auto there = env.route->laneChangesNeeded(*target);
+    if (there && *there < *here) return side;
+  }
+  return std::nullopt;
+}
+
+}  // namespace arbiter::behaviors
