@@ -170,7 +170,8 @@ Verdict checkTrafficRules(const Environment& env, const Command& command, const 
   const auto& pts = command.trajectory.points;
   const auto& locator = env.map->locator();
   const auto& map = env.map->map();
-  // Speed limit (tolerated while the trajectory brakes towards a lower limit).
+  // Speed limit (an excess is tolerated while the trajectory brakes: entering a lower limit, or
+  // starting above it).
   for (const std::size_t i : sampled(command.trajectory, 0.5)) {
     const auto& q = pts[i];
     double limit = 0.0;
@@ -178,7 +179,7 @@ Verdict checkTrafficRules(const Environment& env, const Command& command, const 
       const auto* l = map.lanelet(id);
       if (l != nullptr && l->vehicleAccess && l->speedLimit > 0.0) limit = std::max(limit, l->speedLimit);
     }
-    if (limit > 0.0 && std::abs(q.speed) > limit + p.speedLimitTolerance && q.acceleration > -0.5) {
+    if (limit > 0.0 && std::abs(q.speed) > limit + p.speedLimitTolerance && q.acceleration > -0.2) {
       return rejectf("%.1f km/h at t+%.1f s above the limit of %.0f km/h", std::abs(q.speed) * 3.6, q.time - env.time,
                      limit * 3.6);
     }
