@@ -83,7 +83,8 @@ Command ParkingPlanning::command(const Environment& env, const Pose2& goal, cons
   problem.goalX = goal.position.x;
   problem.goalY = goal.position.y;
   problem.goalHeading = goal.yaw;
-  problem.turningRadius = env.vehicle.minTurningRadius();
+  // 10 % above the minimum: the curvature smoothing and its end correction need a little room.
+  problem.turningRadius = 1.1 * env.vehicle.minTurningRadius();
   problem.valid = [&env, &params](double x, double y, double yaw) { return parkingPoseFree(env, x, y, yaw, params); };
   problem.minX = std::min(problem.start.position.x(), goal.position.x) - 25.0;
   problem.maxX = std::max(problem.start.position.x(), goal.position.x) + 25.0;
@@ -139,6 +140,52 @@ Command ParkingPlanning::command(const Environment& env, const Pose2& goal, cons
 }
 
 }  // namespace detail
+
+std::optional<Pose2> freeParkingPose(const Environment& env, Id areaId) {
+  if (!env.map) return std::nullopt;
+  const auto* area = env.map->map().area(areaId);
+  if (area == nullptr || area->outer.empty()) return std::nullopt;
+  // The long axis: the principal axis of the outer ring's vertices.
+  geometry::BoundingBox box;
+  double mx = 0.0, my = 0.0;
+  std::size_t n = 0;
+  for (const auto& ring : area->outer) {
+    box.extend(ring.bounds());
+    for (const auto& p : ring.points()) {
+      mx += p.x;
+      my += p.y;
+      ++n;
+    }
+  }
+  mx /= static_cast<double>(n);
+  my /= static_cast<double>(n);
+  double sxx = 0.0, sxy = 0.0, syy = 0.0;
+  for (const auto& ring : area->outer) {
+    for (const auto& p : ring.points()) {
+      sxx += (p.x - mx) * (p.x - mx);
+      sxy += (p.x - mx) * (p.y - my);
+      syy += (p.y - my) * (p.y - my);
+    }
+  }
+  const double axis = 0.5 * std::atan2(2.0 * sxy, sxx - syy);
+  const ParkingParameters params;
+  std::optional<Pose2> best;
+  double bestDistance = 1e300;
+  for (double x = box.min.x; x <= box.max.x; x += 0.5) {
+    for (double y = box.min.y; y <= box.max.y; y += 0.5) {
+      const double d = std::hypot(x - mx, y - my);
+      if (d >= bestDistance) continue;
+      for (const double yaw : {axis, axis + 3.14159265358979323846}) {
+        if (detail::parkingPoseFree(env, x, y, yaw, params)) {
+          best = Pose2{{x, y}, geometry::normalizeAngle(yaw)};
+          bestDistance = d;
+          break;
+        }
+      }
+    }
+  }
+  return best;
+}
 
 Parking::Parking(std::string name, Kind kind, std::shared_ptr<const Parameters> params,
                  std::shared_ptr<SharedMemory> memory)

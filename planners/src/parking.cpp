@@ -223,7 +223,9 @@ double maxCurvatureRate(const std::vector<PathPose>& path) {
 Trajectory parkingTrajectory(const std::vector<PathPose>& path, const ParkingProblem& p) {
   Trajectory t;
   double time = p.start.time;
+  // Samples are stepTime apart, the first at the start time.
   auto push = [&](const PathPose& q, double speed, double accel) {
+    if (!t.points.empty()) time += p.stepTime;
     TrajectoryPoint tp;
     tp.time = time;
     tp.position = {q.x, q.y};
@@ -246,7 +248,8 @@ Trajectory parkingTrajectory(const std::vector<PathPose>& path, const ParkingPro
       const double ds = path[b + i].s - path[b + i - 1].s;
       const double rate = ds > 1e-6 ? std::abs(path[b + i].curvature - path[b + i - 1].curvature) / ds : 0.0;
       if (rate > 1e-9) {
-        const double cap = p.maxSteeringRate / (p.wheelbase * rate);
+        // 0.8: a margin, as the speed smoothing below may lift the speed where the cap dips.
+        const double cap = 0.8 * p.maxSteeringRate / (p.wheelbase * rate);
         vmax[i] = std::min(vmax[i], cap);
         vmax[i - 1] = std::min(vmax[i - 1], cap);
       }
@@ -264,47 +267,74 @@ Trajectory parkingTrajectory(const std::vector<PathPose>& path, const ParkingPro
       const double ds = path[b + i + 1].s - path[b + i].s;
       v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2.0 * p.acceleration * ds));
     }
-    // Stand while steering to this segment's first curvature (at a cusp or the start).
+    // Stand while steering to this segment's first curvature (at a cusp or the start), turning
+    // the wheels at the steering rate.
     const double fromCurvature = k == 0 ? p.start.curvature : path[b - 1].curvature;
     const double steer = std::abs(std::atan(p.wheelbase * path[b].curvature) - std::atan(p.wheelbase * fromCurvature));
-    const double dwell = rolling ? 0.0 : steer / p.maxSteeringRate;
-    const double dwellEnd = time + dwell;
-    while (time < dwellEnd) {
-      push(path[b], 0.0, 0.0);
-      time += p.stepTime;
+    const auto dwellSteps = rolling ? 0 : static_cast<int>(std::ceil(steer / (p.maxSteeringRate * p.stepTime)));
+    for (int i = 1; i <= dwellSteps; ++i) {
+      PathPose q = path[b];
+      // Evenly in steering angle (curvature is tan(delta) / wheelbase, not linear in it).
+      const double d0 = std::atan(p.wheelbase * fromCurvature), d1 = std::atan(p.wheelbase * path[b].curvature);
+      q.curvature = std::tan(d0 + (d1 - d0) * i / dwellSteps) / p.wheelbase;
+      push(q, 0.0, 0.0);
     }
-    // Time at each pose, then samples every stepTime by interpolation.
-    std::vector<double> at(n, 0.0);
-    for (std::size_t i = 1; i < n; ++i) {
-      const double ds = path[b + i].s - path[b + i - 1].s;
-      const double sum = v[i] + v[i - 1];
-      at[i] = at[i - 1] + (sum > 1e-9 ? 2.0 * ds / sum : 0.0);
+    // Arc length over time every stepTime along the speed profile...
+    std::vector<double> speeds;  // m/s at each sample
+    {
+      double s = 0.0, tau = 0.0;
+      std::size_t j = 0;
+      const double length = path[e - 1].s - path[b].s;
+      speeds.push_back(v[0]);
+      while (s < length - 1e-6 && speeds.size() < 100000) {
+        while (j + 1 < n && path[b + j + 1].s - path[b].s <= s) ++j;
+        const std::size_t i1 = std::min(j + 1, n - 1);
+        const double ds = path[b + i1].s - path[b + j].s;
+        const double f = ds > 1e-9 ? std::clamp((s - (path[b + j].s - path[b].s)) / ds, 0.0, 1.0) : 0.0;
+        const double speed = std::max(v[j] + f * (v[i1] - v[j]), 0.05);  // creep through a zero
+        s += speed * p.stepTime;
+        tau += p.stepTime;
+        speeds.push_back(v[j] + f * (v[i1] - v[j]));
+      }
+      speeds.back() = 0.0;
     }
-    const double start = time;
+    // ...then smoothed by a moving average over half a second, which bounds the jerk (about
+    // 2 * acceleration / 0.5 s) while keeping the distance driven; the padding is standstill
+    // (or the ego's speed when it is already rolling).
+    constexpr int kWindow = 5;
+    std::vector<double> padded(speeds.size() + 2 * kWindow, 0.0);
+    for (int i = 0; i < kWindow; ++i) padded[static_cast<std::size_t>(i)] = rolling ? speeds.front() : 0.0;
+    std::copy(speeds.begin(), speeds.end(), padded.begin() + kWindow);
+    std::vector<double> smooth(padded.size() - kWindow + 1, 0.0);
+    for (std::size_t i = 0; i < smooth.size(); ++i) {
+      double sum = 0.0;
+      for (int w = 0; w < kWindow; ++w) sum += padded[i + static_cast<std::size_t>(w)];
+      smooth[i] = sum / kWindow;
+    }
+    if (rolling) smooth.erase(smooth.begin(), smooth.begin() + kWindow / 2);
+    // Poses at the integrated arc lengths.
+    const double length = path[e - 1].s - path[b].s;
+    double s = 0.0;
     std::size_t j = 0;
-    for (double tau = 0.0; tau <= at.back() + 1e-9; tau += p.stepTime) {
-      while (j + 1 < n && at[j + 1] < tau) ++j;
+    for (std::size_t i = 0; i < smooth.size(); ++i) {
+      const double speed = smooth[i];
+      const double next = i + 1 < smooth.size() ? smooth[i + 1] : 0.0;
+      while (j + 1 < n && path[b + j + 1].s - path[b].s <= s) ++j;
       const std::size_t i1 = std::min(j + 1, n - 1);
-      const double span = at[i1] - at[j];
-      const double f = span > 1e-9 ? std::clamp((tau - at[j]) / span, 0.0, 1.0) : 0.0;
+      const double ds = path[b + i1].s - path[b + j].s;
+      const double f = ds > 1e-9 ? std::clamp((s - (path[b + j].s - path[b].s)) / ds, 0.0, 1.0) : 0.0;
       PathPose q = path[b + j];
       const PathPose& r = path[b + i1];
       q.x += f * (r.x - q.x);
       q.y += f * (r.y - q.y);
       q.heading += f * std::remainder(r.heading - q.heading, 2.0 * std::numbers::pi);
       q.curvature += f * (r.curvature - q.curvature);
-      const double speed = v[j] + f * (v[i1] - v[j]);
-      const double accel = span > 1e-9 ? (v[i1] - v[j]) / span : 0.0;
-      time = start + tau;
-      push(q, dir * speed, dir * accel);
+      push(q, dir * speed, dir * (next - speed) / p.stepTime);
+      s = std::min(length, s + 0.5 * (speed + next) * p.stepTime);
     }
-    time = start + at.back() + p.stepTime;
   }
   // Hold the goal for a second.
-  for (int i = 0; i < 10; ++i) {
-    push(path.back(), 0.0, 0.0);
-    time += p.stepTime;
-  }
+  for (int i = 0; i < 10; ++i) push(path.back(), 0.0, 0.0);
   return t;
 }
 

@@ -64,4 +64,9 @@ int laneChangesNeededHere(const Environment& env);
 /// or none possible from here).
 std::optional<geometry::Side> neededChangeSide(const Environment& env);
 
+/// A pose inside the parking area where the ego's footprint is free (ParkNearGoal's validity
+/// test), aligned with the area's long axis, as near the area's centre as possible; nullopt when
+/// the ego fits nowhere. For choosing a parking goal in a lot.
+std::optional<Pose2> freeParkingPose(const Environment& env, Id area);
+
 }  // namespace arbiter::behaviors
