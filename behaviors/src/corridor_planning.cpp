@@ -76,7 +76,15 @@ void CorridorPlanning::plan(const Environment& env, Command& command) {
     return;
   }
 
-  planners::CorridorProblem problem = planners::toCorridorProblem(cc.corridor, env.plannerEgo());
+  // The planner starts from a state within its own bounds: the vehicle may be outside them (an
+  // emergency brake at -9 m/s^2, a curvature beyond the limit while off the path), and a start it
+  // cannot satisfy would make every solve infeasible at step 0.
+  planners::EgoState start = env.plannerEgo();
+  const auto& limits = env.vehicle.limits;
+  start.acceleration = std::clamp(start.acceleration, limits.minAcceleration, limits.maxAcceleration);
+  start.curvature = std::clamp(start.curvature, -limits.maxCurvature, limits.maxCurvature);
+  start.speed = std::clamp(start.speed, 0.0, limits.maxSpeed);
+  planners::CorridorProblem problem = planners::toCorridorProblem(cc.corridor, start);
   if (cc.speedCap) {
     for (double& v : problem.speedObjective) v = std::min(v, std::max(0.0, *cc.speedCap));
   }

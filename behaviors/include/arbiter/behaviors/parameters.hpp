@@ -193,7 +193,15 @@ struct Parameters {
   ParkingParameters parking;
   SafeStopParameters safeStop;
   VerifierParameters verifier;
-  planners::PlannerOptions planner;  ///< Ipopt corridor planner (docs/planners.md)
+  /// Ipopt corridor planner (docs/planners.md), with its time and iteration caps lowered for a
+  /// 10 Hz decision cycle: a converging solve takes 5-20 ms (docs/performance.md), one that has
+  /// not converged in 50 ms fails (its option fails, the next one is tried).
+  planners::PlannerOptions planner = [] {
+    planners::PlannerOptions o;
+    o.maxCpuTime = 0.05;
+    o.maxIterations = 100;
+    return o;
+  }();
   /// s: a behavior reuses its previous trajectory for up to this long when the ego is still on
   /// it and its inputs have not changed (event-triggered replanning; 0 plans every tick).
   double replanPeriod = 0.0;
