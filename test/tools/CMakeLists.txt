@@ -59,3 +59,14 @@ if(TARGET arbiter_verification)
     ARGS report --runs many ${graphs}/paper-experiment.json)
   arbiter_cli_test(verify_unknown_engine EXIT 2 ERROR "unknown engine 'nusmv'" ARGS verify --engine nusmv ${graphs}/paper-experiment.json)
 endif()
+
+# The graphs built from the real driving behaviors: exported as they describe themselves, equal to
+# the example graph files, and proven.
+if(TARGET arbiter_behaviors AND TARGET arbiter_verification)
+  arbiter_cli_test(export_driving_graph_experiment EXIT 0 OUTPUT "\"name\": \"ChangeLaneRight\""
+    ARGS export --format json --graph experiment)
+  arbiter_cli_test(export_driving_graph_unknown EXIT 2 ERROR "unknown --graph 'highway'"
+    ARGS export --format json --graph highway)
+  add_test(NAME cli.export_driving_graph_full_verifies
+    COMMAND sh -c "$<TARGET_FILE:arbiter> export --format json --graph full -o ${CMAKE_CURRENT_BINARY_DIR}/driving-full.json && cmp ${CMAKE_CURRENT_BINARY_DIR}/driving-full.json ${PROJECT_SOURCE_DIR}/examples/graphs/paper-automated-driving.json && $<TARGET_FILE:arbiter> verify ${CMAKE_CURRENT_BINARY_DIR}/driving-full.json | grep -q 'all invariants hold'")
+endif()

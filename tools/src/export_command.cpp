@@ -20,6 +20,9 @@
 #include "arbiter/verification/promela.hpp"
 #include "arbiter/verification/report.hpp"
 #include "arbiter/verification/smt.hpp"
+#if defined(ARBITER_HAVE_BEHAVIORS)
+#include "arbiter/behaviors/graphs.hpp"
+#endif
 
 namespace {
 
@@ -62,10 +65,13 @@ const std::vector<Format>& formats() {
 
 std::string usage() {
   std::string text =
-      "usage: arbiter export --format FORMAT (GRAPH.json | --example NAME) [-o FILE]\n\n"
-      "Writes the graph in FORMAT to FILE (default: standard output). --example takes a graph of\n"
-      "PAPER.md instead of a file: 'experiment' or 'automated-driving', or 'random:N[:SEED]', a\n"
-      "reproducible random well-formed graph of about N behaviors (for benchmarks).\n\nformats:\n";
+      "usage: arbiter export --format FORMAT (GRAPH.json | --graph full|experiment | --example NAME)\n"
+      "                      [-o FILE]\n\n"
+      "Writes the graph in FORMAT to FILE (default: standard output). --graph takes the graph that\n"
+      "drives, built from the real driving behaviors (the paper's full automated-driving graph or\n"
+      "its experiment graph), as it describes itself. --example takes the table-driven stand-ins\n"
+      "of those graphs: 'experiment' or 'automated-driving', or 'random:N[:SEED]', a reproducible\n"
+      "random well-formed graph of about N behaviors (for benchmarks).\n\nformats:\n";
   for (const auto& f : formats()) text += "  " + std::string(f.name) + std::string(8 - std::string(f.name).size(), ' ') + f.description + "\n";
   text += "\nexit: 0 written, 2 bad input or usage\n";
   return text;
@@ -76,19 +82,20 @@ int runExport(tools::Args args) {
   std::string graphPath;
   std::string example;
   std::string output;
+  std::string driving;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const auto a = args[i];
     if (a == "--help" || a == "-h") {
       std::cout << usage();
       return tools::kExitOk;
     }
-    if (a == "--format" || a == "--example" || a == "-o" || a == "--output") {
+    if (a == "--format" || a == "--example" || a == "--graph" || a == "-o" || a == "--output") {
       if (i + 1 >= args.size()) {
         std::cerr << "arbiter export: " << a << " needs a value\n";
         return tools::kExitBadInput;
       }
       const std::string v(args[++i]);
-      (a == "--format" ? format : a == "--example" ? example : output) = v;
+      (a == "--format" ? format : a == "--example" ? example : a == "--graph" ? driving : output) = v;
     } else if (!a.empty() && a[0] == '-') {
       std::cerr << "arbiter export: unknown option '" << a << "' (see --help)\n";
       return tools::kExitBadInput;
@@ -105,12 +112,24 @@ int runExport(tools::Args args) {
               << usage();
     return tools::kExitBadInput;
   }
-  if (graphPath.empty() == example.empty()) {
-    std::cerr << "arbiter export: give a graph file or --example NAME (one of them)\n";
+  if (int(!graphPath.empty()) + int(!example.empty()) + int(!driving.empty()) != 1) {
+    std::cerr << "arbiter export: give a graph file, --graph KIND or --example NAME (one of them)\n";
     return tools::kExitBadInput;
   }
   arb::GraphStructure structure;
-  if (!example.empty()) {
+  if (!driving.empty()) {
+#if defined(ARBITER_HAVE_BEHAVIORS)
+    const auto kind = arbiter::behaviors::graphKindFromString(driving);
+    if (!kind) {
+      std::cerr << "arbiter export: unknown --graph '" << driving << "' (full, experiment)\n";
+      return tools::kExitBadInput;
+    }
+    structure = arb::describe(*arbiter::behaviors::makeStack(*kind).root);
+#else
+    std::cerr << "arbiter export: --graph needs the behaviors module, which this build left out\n";
+    return tools::kExitBadInput;
+#endif
+  } else if (!example.empty()) {
     if (example == "experiment") {
       structure = arb::describe(*arbiter::examples::experimentGraph());
     } else if (example == "automated-driving") {
