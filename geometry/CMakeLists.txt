@@ -22,6 +22,7 @@ arbiter_module(geometry SOURCES
   src/corridor.cpp
   src/collision.cpp
   src/route_query.cpp
+  src/traffic_rules.cpp
   src/svg.cpp)
 
 # CGAL in one object library of its own: CGAL::CGAL adds -frounding-math and CGAL_USE_GMPXX to

@@ -73,8 +73,9 @@ class CommonRoadReader {
     for (const pugi::xml_node n : root.children()) maxId_ = std::max(maxId_, idValue(n));
 
     MapBuilder builder(file_, "commonroad " + scenario.version);
-    readSigns(root, builder);
+    readSigns(root, builder, scenario.timeStep);
     for (const pugi::xml_node n : root.children("lanelet")) readLanelet(n, builder);
+    readIntersections(root, builder);
     scenario.map = builder.build(/*inferRelations=*/false);
 
     for (const pugi::xml_node n : root.children()) {
@@ -161,7 +162,127 @@ class CommonRoadReader {
     return Interval{*lo, *hi};
   }
 
-  void readSigns(const pugi::xml_node& root, MapBuilder& builder) {
+  /// A <cycle> of a traffic light; durations and offset are in time steps in the file.
+  std::optional<SignalProgram> program(const pugi::xml_node& cycle, Id id, double timeStep) {
+    SignalProgram p;
+    for (const pugi::xml_node element : cycle.children("cycleElement")) {
+      const auto duration = parseNumber<double>(childText(element, "duration"));
+      const std::string color = childText(element, "color");
+      if (!duration || *duration <= 0.0) {
+        fail(element, "trafficLight", id,
+             "cycle element duration '" + childText(element, "duration") + "' is not a positive number");
+        return std::nullopt;
+      }
+      SignalColor c = SignalColor::Inactive;
+      if (color == "red") c = SignalColor::Red;
+      else if (color == "redYellow") c = SignalColor::RedYellow;
+      else if (color == "yellow") c = SignalColor::Yellow;
+      else if (color == "green") c = SignalColor::Green;
+      else if (color != "inactive") {
+        fail(element, "trafficLight", id, "cycle element color '" + color +
+                                              "' is not red, redYellow, yellow, green or inactive");
+        return std::nullopt;
+      }
+      p.phases.push_back({c, *duration * timeStep});
+    }
+    if (const std::string offset = childText(cycle, "timeOffset"); !offset.empty()) {
+      const auto v = parseNumber<double>(offset);
+      if (!v) {
+        fail(cycle, "trafficLight", id, "timeOffset '" + offset + "' is not a number");
+        return std::nullopt;
+      }
+      p.timeOffset = *v * timeStep;
+    }
+    return p;
+  }
+
+  /// <intersection>: incomings with their lanelets, turn successors and isLeftOf, crossings.
+  void readIntersections(const pugi::xml_node& root, MapBuilder& builder) {
+    for (const pugi::xml_node n : root.children("intersection")) {
+      const auto id = idOf(n, "intersection");
+      if (!id) continue;
+      Intersection x;
+      x.id = *id;
+      bool ok = true;
+      auto lanelets = [&](const pugi::xml_node& parent, const char* tag, std::vector<Id>& out) {
+        for (const pugi::xml_node r : parent.children(tag)) {
+          const auto ref = parseNumber<Id>(r.attribute("ref").value());
+          if (!ref || !laneletIds_.count(*ref)) {
+            fail(r, "intersection", *id, std::string(tag) + " refers to unknown lanelet " +
+                                             r.attribute("ref").value());
+            ok = false;
+            continue;
+          }
+          out.push_back(*ref);
+        }
+      };
+      std::vector<std::pair<pugi::xml_node, Id>> leftOf;
+      for (const pugi::xml_node inc : n.children("incoming")) {
+        const auto incomingId = idOf(inc, "intersection");
+        if (!incomingId) {
+          ok = false;
+          continue;
+        }
+        IntersectionIncoming in;
+        in.id = *incomingId;
+        lanelets(inc, "incomingLanelet", in.lanelets);
+        lanelets(inc, "successorsRight", in.successorsRight);
+        lanelets(inc, "successorsStraight", in.successorsStraight);
+        lanelets(inc, "successorsLeft", in.successorsLeft);
+        if (const pugi::xml_node l = inc.child("isLeftOf")) {
+          const auto ref = parseNumber<Id>(l.attribute("ref").value());
+          if (!ref) {
+            fail(l, "intersection", *id, "isLeftOf reference '" + std::string(l.attribute("ref").value()) +
+                                             "' is not an id");
+            ok = false;
+          } else {
+            leftOf.emplace_back(l, *ref);
+            in.leftOf = *ref;
+          }
+        }
+        if (in.lanelets.empty()) {
+          fail(inc, "intersection", *id, "incoming " + std::to_string(in.id) + " has no incomingLanelet");
+          ok = false;
+        }
+        x.incomings.push_back(std::move(in));
+      }
+      // isLeftOf names another incoming of the same intersection. Some synthesized files name
+      // a lanelet instead; that cannot be read as intended, so it is dropped with a warning.
+      for (IntersectionIncoming& in : x.incomings) {
+        if (!in.leftOf) continue;
+        const bool known = std::any_of(x.incomings.begin(), x.incomings.end(),
+                                       [&](const IntersectionIncoming& o) { return o.id == *in.leftOf; });
+        if (!known) {
+          const auto node = std::find_if(leftOf.begin(), leftOf.end(),
+                                         [&](const auto& p) { return p.second == *in.leftOf; });
+          warn(node == leftOf.end() ? n : node->first, "intersection", *id,
+               "incoming " + std::to_string(in.id) + ": isLeftOf refers to " + std::to_string(*in.leftOf) +
+                   (laneletIds_.count(*in.leftOf) ? ", a lanelet," : "") +
+                   " which is not an incoming of this intersection; ignored (no right-before-left "
+                   "priority from it)");
+          in.leftOf.reset();
+        }
+      }
+      for (const pugi::xml_node c : n.children("crossing")) {
+        if (c.attribute("ref")) {
+          const auto ref = parseNumber<Id>(c.attribute("ref").value());
+          if (ref && laneletIds_.count(*ref)) x.crossings.push_back(*ref);
+          else {
+            fail(c, "intersection", *id, std::string("crossing refers to unknown lanelet ") + c.attribute("ref").value());
+            ok = false;
+          }
+        }
+        lanelets(c, "crossingLanelet", x.crossings);
+      }
+      if (x.incomings.empty()) {
+        fail(n, "intersection", *id, "has no <incoming>");
+        ok = false;
+      }
+      if (ok) builder.addIntersection(std::move(x));
+    }
+  }
+
+  void readSigns(const pugi::xml_node& root, MapBuilder& builder, double timeStep) {
     for (const pugi::xml_node n : root.children("trafficSign")) {
       const auto id = idOf(n, "trafficSign");
       if (!id) continue;
@@ -171,6 +292,7 @@ class CommonRoadReader {
       for (const pugi::xml_node element : n.children("trafficSignElement")) {
         const std::string signId = childText(element, "trafficSignID");
         if (e.subtype.empty()) e.subtype = signId;
+        e.signs.push_back(signId);
         if (isSpeedLimitSign(signId)) {
           const auto v = parseNumber<double>(childText(element, "additionalValue"));
           if (!v || *v <= 0.0) {
@@ -192,6 +314,16 @@ class CommonRoadReader {
       e.kind = RegulatoryElement::Kind::TrafficLight;
       e.subtype = "traffic_light";
       if (const pugi::xml_node p = n.child("position").child("point")) e.position = point(p, "trafficLight", *id);
+      if (const pugi::xml_node cycle = n.child("cycle")) e.program = program(cycle, *id, timeStep);
+      e.direction = childText(n, "direction");
+      if (const std::string active = childText(n, "active"); !active.empty()) {
+        if (active != "true" && active != "false") {
+          fail(n.child("active"), "trafficLight", *id, "active '" + active + "' is not true/false");
+        }
+        e.active = active != "false";
+      }
+      // As commonroad-io: a light without a cycle shows nothing.
+      if (!e.program || e.program->phases.empty()) e.active = false;
       lights_.insert(*id);
       builder.addRegulatoryElement(std::move(e));
     }
@@ -221,6 +353,40 @@ class CommonRoadReader {
       return std::nullopt;
     }
     return Bound{Polyline(std::move(points)), childText(b, "lineMarking")};
+  }
+
+  /// <stopLine>: two points or none (then it is the lanelet's end), marking, sign and light refs.
+  std::optional<LaneletStopLine> stopLine(const pugi::xml_node& n, Id lanelet) {
+    LaneletStopLine stop;
+    std::vector<Point2> points;
+    for (const pugi::xml_node p : n.children("point")) {
+      const auto pt = point(p, "lanelet", lanelet);
+      if (!pt) return std::nullopt;
+      points.push_back(*pt);
+    }
+    if (points.size() == 1 || (points.size() >= 2 && removeConsecutiveDuplicates(points).size() < 2)) {
+      fail(n, "lanelet", lanelet, "stopLine needs two distinct points or none");
+      return std::nullopt;
+    }
+    stop.line = Polyline(std::move(points));
+    stop.marking = childText(n, "lineMarking");
+    for (const pugi::xml_node s : n.children("trafficSignRef")) {
+      const auto ref = parseNumber<Id>(s.attribute("ref").value());
+      if (!ref || !signs_.count(*ref)) {
+        fail(s, "lanelet", lanelet, std::string("stopLine refers to unknown traffic sign ") + s.attribute("ref").value());
+        return std::nullopt;
+      }
+      stop.signs.push_back(*ref);
+    }
+    for (const pugi::xml_node s : n.children("trafficLightRef")) {
+      const auto ref = parseNumber<Id>(s.attribute("ref").value());
+      if (!ref || !lights_.count(*ref)) {
+        fail(s, "lanelet", lanelet, std::string("stopLine refers to unknown traffic light ") + s.attribute("ref").value());
+        return std::nullopt;
+      }
+      stop.lights.push_back(*ref);
+    }
+    return stop;
   }
 
   std::optional<Id> reference(const pugi::xml_node& n, Id lanelet, const char* what) {
@@ -272,6 +438,9 @@ class CommonRoadReader {
     for (const pugi::xml_node t : n.children("laneletType")) {
       const std::string type = t.text().get();
       if (l.subtype.empty()) l.subtype = type;
+      // Every type, comma-separated (a lanelet may be urban and a crosswalk).
+      std::string& types = l.attributes["laneletType"];
+      types += (types.empty() ? "" : ",") + type;
       if (!commonRoadVehicleAccess(type)) l.vehicleAccess = false;
       if (type == "urban") l.location = "urban";
     }
@@ -299,6 +468,7 @@ class CommonRoadReader {
       }
       l.regulatoryElements.push_back(*ref);
     }
+    if (const pugi::xml_node stop = n.child("stopLine")) l.stopLine = stopLine(stop, *id);
     if (hasErrors({issues_.begin() + static_cast<long>(before), issues_.end()})) return;
 
     l.speedLimit = speed.value_or(options_.defaultSpeedLimit);

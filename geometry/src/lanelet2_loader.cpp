@@ -1,15 +1,31 @@
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <exception>
 #include <unordered_set>
 
 #include "arbiter/geometry/lanelet2.hpp"
-#include "traffic_rules.hpp"
+#include "vehicle_rules.hpp"
 #include "xml_util.hpp"
 
 namespace arbiter::geometry {
 
 namespace detail {
+std::optional<double> signSpeed(std::string_view sign) {
+  // German speed signs (StVO): 274-NN limits to NN km/h; 274 alone is read as 30 km/h, as
+  // Lanelet2's German rules do; 274.1 starts a 30 zone; 310 is a town entrance (50 km/h).
+  std::string s(sign);
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (s.rfind("de", 0) == 0) s.erase(0, 2);
+  if (s == "274" || s == "274.1" || s == "274_1") return 30.0 / 3.6;
+  if (s == "310") return 50.0 / 3.6;
+  if (s.rfind("274-", 0) == 0 || s.rfind("274_", 0) == 0) {
+    const auto v = parseNumber<double>(std::string_view(s).substr(4));
+    if (v && *v > 0.0) return *v / 3.6;
+  }
+  return std::nullopt;
+}
+
 std::optional<double> parseSpeed(std::string_view text) {
   std::string_view number = text;
   double factor = 1.0 / 3.6;  // km/h is Lanelet2's default unit
@@ -273,13 +289,31 @@ class Lanelet2Builder {
       }
       e.members[m.role].push_back(m.ref);
     }
+    // The signs it refers to, by their subtype (de205, de301, de274-30, ...).
+    for (Id way : e.members["refers"]) {
+      const auto it = file_.ways.find(way);
+      if (it != file_.ways.end() && tag(it->second.tags, "type") == "traffic_sign") {
+        e.signs.push_back(tag(it->second.tags, "subtype"));
+      }
+    }
     if (e.kind == RegulatoryElement::Kind::SpeedLimit) {
-      if (const std::string s = tag(r.tags, "speed_limit"); !s.empty()) e.speedLimit = detail::parseSpeed(s);
-      // Otherwise a sign way whose subtype is the number (e.g. subtype='30'), as in the example map.
+      for (const char* key : {"speed_limit", "sign_type"}) {
+        if (const std::string s = tag(r.tags, key); !s.empty() && !e.speedLimit) e.speedLimit = detail::parseSpeed(s);
+      }
+      // Otherwise the sign it refers to: a German speed sign (de274-30, de274.1 for a 30 zone,
+      // ...) or a bare number with or without unit (subtype='30').
       for (Id way : e.members["refers"]) {
         if (e.speedLimit) break;
         const auto it = file_.ways.find(way);
-        if (it != file_.ways.end()) e.speedLimit = detail::parseSpeed(tag(it->second.tags, "subtype"));
+        if (it == file_.ways.end()) continue;
+        const std::string subtype = tag(it->second.tags, "subtype");
+        e.speedLimit = detail::signSpeed(subtype);
+        if (!e.speedLimit) e.speedLimit = detail::parseSpeed(subtype);
+      }
+      if (!e.speedLimit) {
+        warning("regulatory element", r.id,
+                "speed limit without a readable value (no speed_limit tag, no known sign); the "
+                "lanelets referring to it keep the default limit");
       }
     }
     if (!ok) return;

@@ -1,6 +1,7 @@
 #include "arbiter/geometry/map.hpp"
 
 #include <array>
+#include <cmath>
 #include <stdexcept>
 #include <utility>
 
@@ -18,6 +19,35 @@ std::string toString(RegulatoryElement::Kind kind) {
   return "other";
 }
 
+std::string toString(SignalColor color) {
+  switch (color) {
+    case SignalColor::Red: return "red";
+    case SignalColor::RedYellow: return "red_yellow";
+    case SignalColor::Yellow: return "yellow";
+    case SignalColor::Green: return "green";
+    case SignalColor::Inactive: return "inactive";
+  }
+  return "inactive";
+}
+
+double SignalProgram::cycleLength() const {
+  double total = 0.0;
+  for (const SignalPhase& p : phases) total += p.duration;
+  return total;
+}
+
+SignalColor SignalProgram::colorAt(double t) const {
+  const double cycle = cycleLength();
+  if (phases.empty() || !(cycle > 0.0) || !std::isfinite(t)) return SignalColor::Inactive;
+  double into = std::fmod(t - timeOffset, cycle);
+  if (into < 0.0) into += cycle;
+  for (const SignalPhase& p : phases) {
+    if (into < p.duration) return p.color;
+    into -= p.duration;
+  }
+  return phases.back().color;  // rounding at the very end of the cycle
+}
+
 struct LaneletMap::Data {
   std::string source;
   std::string format;
@@ -26,6 +56,7 @@ struct LaneletMap::Data {
   std::vector<Lanelet> lanelets;
   std::vector<Area> areas;
   std::vector<RegulatoryElement> regulatoryElements;
+  std::vector<Intersection> intersections;
   std::unordered_map<Id, std::size_t> lineIndex;
   std::unordered_map<Id, std::size_t> laneletIndex;
   std::unordered_map<Id, std::size_t> areaIndex;
@@ -48,6 +79,7 @@ const std::vector<Area>& LaneletMap::areas() const { return data_->areas; }
 const std::vector<RegulatoryElement>& LaneletMap::regulatoryElements() const {
   return data_->regulatoryElements;
 }
+const std::vector<Intersection>& LaneletMap::intersections() const { return data_->intersections; }
 
 namespace {
 template <typename T>
@@ -108,6 +140,9 @@ void MapBuilder::addLanelet(Lanelet lanelet) { map_.data_->lanelets.push_back(st
 void MapBuilder::addArea(Area area) { map_.data_->areas.push_back(std::move(area)); }
 void MapBuilder::addRegulatoryElement(RegulatoryElement element) {
   map_.data_->regulatoryElements.push_back(std::move(element));
+}
+void MapBuilder::addIntersection(Intersection intersection) {
+  map_.data_->intersections.push_back(std::move(intersection));
 }
 void MapBuilder::addSuccessor(Id from, Id to) { successors_.emplace_back(from, to); }
 void MapBuilder::addNeighbour(Id from, Side side, Id to, bool sameDirection,

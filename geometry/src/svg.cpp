@@ -1,5 +1,6 @@
 #include "arbiter/geometry/svg.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <set>
 #include <string_view>
@@ -70,6 +71,67 @@ std::vector<Point2> ring(const Polyline& left, const Polyline& right) {
   return pts;
 }
 
+/// The part of a directed lanelet between arc lengths s0 and s1 of its centre line, as a ring
+/// (bounds cut at the same fractions).
+std::vector<Point2> section(const DirectedLanelet& d, double s0, double s1) {
+  const double len = d.centre.length();
+  if (len <= 0.0) return {};
+  const double f0 = std::clamp(s0 / len, 0.0, 1.0);
+  const double f1 = std::clamp(s1 / len, 0.0, 1.0);
+  return ring(d.left.slice(f0 * d.left.length(), f1 * d.left.length()),
+              d.right.slice(f0 * d.right.length(), f1 * d.right.length()));
+}
+
+void writeRules(std::ostream& out, const LaneletMap& map, const TrafficRuleIndex& rules,
+                const Frame& frame, double scale) {
+  out << "<g id='rules'>\n<g id='conflicts' stroke='none'>\n";
+  for (const LaneletRules& r : rules.lanelets()) {
+    const DirectedLanelet* d = map.directed(r.lanelet);
+    if (d == nullptr) continue;
+    for (const Conflict& c : r.conflicts) {
+      // Draw each conflict once per pair, on the lanelet that yields (or either, if unknown).
+      const RightOfWay who = c.priority.who;
+      if (who == RightOfWay::Ours) continue;
+      if (who != RightOfWay::Theirs && c.other < r.lanelet) continue;
+      const char* fill = who == RightOfWay::Theirs ? "#ff8c00" : who == RightOfWay::BySignal ? "#d02090" : "#ffd400";
+      out << "<polygon fill='" << fill << "' fill-opacity='0.35' points='"
+          << frame.points(section(*d, c.ours.min, c.ours.max)) << "'><title>lanelet " << r.lanelet.id
+          << " conflicts with " << c.other.id << ": " << toString(who) << " (" << toString(c.priority.basis)
+          << ")</title></polygon>\n";
+    }
+    for (const CrosswalkCrossing& c : r.crosswalks) {
+      if (r.lanelet.inverted) continue;
+      out << "<polygon fill='#ffe94d' fill-opacity='0.6' points='" << frame.points(section(*d, c.s.min, c.s.max))
+          << "'><title>crosswalk " << c.crosswalk << " over lanelet " << r.lanelet.id << "</title></polygon>\n";
+    }
+  }
+  out << "</g>\n<g id='stop_lines' fill='none' stroke-width='0.6'>\n";
+  for (const LaneletRules& r : rules.lanelets()) {
+    const DirectedLanelet* d = map.directed(r.lanelet);
+    if (d == nullptr) continue;
+    for (const StopLine& s : r.stopLines) {
+      const char* colour = s.reason == StopReason::TrafficLight ? "#e01010"
+                           : s.reason == StopReason::Yield      ? "#1060e0"
+                                                                : "#101010";
+      // Drawn across the lanelet where the centre line crosses it.
+      const double f = d->centre.length() > 0.0 ? s.s / d->centre.length() : 0.0;
+      const Point2 a = d->left.pointAt(f * d->left.length());
+      const Point2 b = d->right.pointAt(f * d->right.length());
+      out << "<polyline stroke='" << colour << "'" << (s.fallback ? " stroke-dasharray='0.8,0.6'" : "")
+          << " points='" << frame.points({a, b}) << "'><title>" << toString(s.reason) << " stop line of "
+          << s.source << " on lanelet " << r.lanelet.id << "</title></polyline>\n";
+    }
+  }
+  out << "</g>\n<g id='traffic_lights' stroke='#000' stroke-width='" << number(1.0 / scale) << "'>\n";
+  for (const TrafficLight& l : rules.trafficLights()) {
+    if (!l.position) continue;
+    out << "<circle cx='" << number(l.position->x - frame.box.min.x) << "' cy='"
+        << number(frame.box.max.y - l.position->y) << "' r='" << number(5.0 / scale)
+        << "' fill='#e01010'><title>traffic light " << l.id << "</title></circle>\n";
+  }
+  out << "</g>\n</g>\n";
+}
+
 }  // namespace
 
 void writeSvg(std::ostream& out, const LaneletMap& map, const SvgOptions& options) {
@@ -134,6 +196,7 @@ void writeSvg(std::ostream& out, const LaneletMap& map, const SvgOptions& option
         << "'/>\n";
   }
   out << "</g>\n";
+  if (options.rules != nullptr) writeRules(out, map, *options.rules, frame, scale);
   const char* corridorColours[] = {"#1b9e3e", "#d95f02", "#7570b3", "#e7298a"};
   for (std::size_t i = 0; i < options.corridors.size(); ++i) {
     const Corridor& c = *options.corridors[i];

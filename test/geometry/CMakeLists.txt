@@ -1,5 +1,5 @@
 arbiter_test(geometry_tests
-  SOURCES loader_test.cpp routing_test.cpp collision_test.cpp
+  SOURCES loader_test.cpp routing_test.cpp collision_test.cpp traffic_rules_test.cpp
   LIBRARIES arbiter::geometry)
 
 # Licence guard for CGAL (issue 6): run by scripts/test through ctest.
@@ -14,3 +14,7 @@ add_test(NAME geometry_cli_map_route
   COMMAND sh -c "$<TARGET_FILE:arbiter> map route ${CMAKE_CURRENT_SOURCE_DIR}/data/two_lanes.osm --origin 49.0005,8.4005 --from 25,5,0 --to 175,1.5 | tee /dev/stderr | grep -q '\"lane_changes\": 1'")
 add_test(NAME geometry_cli_map_svg
   COMMAND sh -c "$<TARGET_FILE:arbiter> map svg ${CMAKE_CURRENT_SOURCE_DIR}/data/two_lanes.osm --origin 49.0005,8.4005 --from 25,5,0 --to 175,1.5 --corridors -o ${CMAKE_CURRENT_BINARY_DIR}/two_lanes.svg && grep -q \"id='corridor1'\" ${CMAKE_CURRENT_BINARY_DIR}/two_lanes.svg")
+add_test(NAME geometry_cli_map_rules
+  COMMAND sh -c "$<TARGET_FILE:arbiter> map rules ${CMAKE_CURRENT_SOURCE_DIR}/data/cr_crossing.xml --lanelet 12 | tee /dev/stderr | grep -q '\"basis\": \"signs\"'")
+add_test(NAME geometry_cli_map_rules_unknown_lanelet
+  COMMAND sh -c "out=$($<TARGET_FILE:arbiter> map rules ${CMAKE_CURRENT_SOURCE_DIR}/data/cr_crossing.xml --lanelet 99 2>&1); code=$?; echo \"$out\"; [ $code -eq 2 ] && echo \"$out\" | grep -q 'no lanelet 99'")

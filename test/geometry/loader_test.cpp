@@ -306,6 +306,9 @@ INSTANTIATE_TEST_SUITE_P(
         BrokenCase{"cr_bad_version.xml", "commonRoad", std::nullopt, "2017a"},
         BrokenCase{"cr_bad_number.xml", "lanelet", 1, "invalid coordinates"},
         BrokenCase{"cr_obstacle_and_goal.xml", "dynamicObstacle", 7, "has no <shape>"},
+        BrokenCase{"cr_bad_cycle.xml", "trafficLight", 5, "color 'blue'"},
+        BrokenCase{"cr_stop_line_unknown_light.xml", "lanelet", 1, "stopLine refers to unknown traffic light 6"},
+        BrokenCase{"cr_intersection_unknown_lanelet.xml", "intersection", 7, "successorsStraight refers to unknown lanelet 8"},
         BrokenCase{"no_such_file.osm", "", std::nullopt, "cannot open"}),
     fileTestName<BrokenCase>);
 

@@ -24,6 +24,7 @@
 #include "arbiter/geometry/locator.hpp"
 #include "arbiter/geometry/routing.hpp"
 #include "arbiter/geometry/svg.hpp"
+#include "arbiter/geometry/traffic_rules.hpp"
 #include "arbiter/tools/subcommand.hpp"
 
 namespace {
@@ -35,16 +36,20 @@ using arbiter::tools::kExitOk;
 
 constexpr const char* kUsage =
     "usage: arbiter map info FILE [--origin LAT,LON]\n"
+    "       arbiter map rules FILE [--lanelet ID] [--origin LAT,LON]\n"
     "       arbiter map route FILE [--from X,Y[,YAW] --to X,Y] [--origin LAT,LON]\n"
-    "       arbiter map svg FILE -o OUT.svg [--from X,Y[,YAW] --to X,Y] [--corridors]\n"
-    "                       [--whole-map] [--width PIXELS] [--origin LAT,LON]\n\n"
+    "       arbiter map svg FILE -o OUT.svg [--from X,Y[,YAW] --to X,Y] [--corridors] [--rules]\n"
+    "                       [--view MINX,MINY,MAXX,MAXY] [--whole-map] [--width PIXELS]\n"
+    "                       [--origin LAT,LON]\n\n"
     "FILE is a Lanelet2 OSM map or a CommonRoad 2018b/2020a scenario. Coordinates are metres in\n"
     "the map frame (Lanelet2: UTM around --origin, default 49,8.4); YAW in radians.\n"
-    "info prints counts as JSON; route prints the shortest route (lanelet ids, length, lane\n"
+    "info prints counts as JSON; rules prints the traffic rules (lights, intersections, and per\n"
+    "directed lanelet its stop lines, conflicts with priority and crosswalks) as JSON; route prints the shortest route (lanelet ids, length, lane\n"
     "changes) as JSON (for a CommonRoad scenario without --from/--to: from the first planning\n"
     "problem's initial state to its goal); svg draws lanelets, areas, and the route with its corridors (follow-lane,\n"
     "and lane-change ones where allowed) when --from/--to are given; the drawing then shows the\n"
-    "route's surroundings unless --whole-map.\n";
+    "route's surroundings unless --whole-map; --rules adds conflicts, stop lines, crosswalks and\n"
+    "lights; --view draws only that box.\n";
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -75,7 +80,10 @@ struct Options {
   std::optional<geo::Point2> from;
   std::optional<double> yaw;
   std::optional<geo::Point2> to;
+  std::optional<geo::Id> lanelet;
   bool corridors = false;
+  bool drawRules = false;
+  std::optional<geo::BoundingBox> view;
   bool wholeMap = false;
   double width = 2000.0;
 };
@@ -108,8 +116,20 @@ Options parse(arbiter::tools::Args args) {
       const auto v = numbers(value(), a);
       if (v.size() != 1 || v[0] < 100.0 || v[0] > 20000.0) throw UsageError("--width needs 100..20000 pixels");
       o.width = v[0];
+    } else if (a == "--lanelet") {
+      const std::string_view v = value();
+      geo::Id id = 0;
+      const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), id);
+      if (ec != std::errc{} || end != v.data() + v.size()) throw UsageError("--lanelet needs a lanelet id");
+      o.lanelet = id;
     } else if (a == "--corridors") {
       o.corridors = true;
+    } else if (a == "--rules") {
+      o.drawRules = true;
+    } else if (a == "--view") {
+      const auto v = numbers(value(), a);
+      if (v.size() != 4 || v[0] >= v[2] || v[1] >= v[3]) throw UsageError("--view needs MINX,MINY,MAXX,MAXY");
+      o.view = geo::BoundingBox{{v[0], v[1]}, {v[2], v[3]}};
     } else if (a == "--whole-map") {
       o.wholeMap = true;
     } else if (!a.empty() && a.front() == '-') {
@@ -121,7 +141,7 @@ Options parse(arbiter::tools::Args args) {
   if (positional.size() != 2) throw UsageError("expected a command (info, route, svg) and a FILE");
   o.command = positional[0];
   o.file = positional[1];
-  if (o.command != "info" && o.command != "route" && o.command != "svg") {
+  if (o.command != "info" && o.command != "route" && o.command != "svg" && o.command != "rules") {
     throw UsageError("unknown map command '" + o.command + "'");
   }
 
@@ -156,6 +176,121 @@ nlohmann::ordered_json info(const geo::LoadedMap& loaded) {
   j["bounding_box_m"] = {{"min_x", round(s.bounds.min.x)}, {"min_y", round(s.bounds.min.y)},
                          {"max_x", round(s.bounds.max.x)}, {"max_y", round(s.bounds.max.y)}};
   j["warnings"] = loaded.issues.size();
+  return j;
+}
+
+nlohmann::ordered_json refJson(const geo::LaneletRef& r) {
+  if (!r.inverted) return r.id;
+  return {{"id", r.id}, {"inverted", true}};
+}
+
+nlohmann::ordered_json priorityJson(const geo::Priority& p) {
+  nlohmann::ordered_json j{{"who", geo::toString(p.who)}, {"basis", geo::toString(p.basis)}};
+  if (p.source) j["source"] = *p.source;
+  return j;
+}
+
+double round2(double v) { return std::round(v * 100.0) / 100.0; }
+
+nlohmann::ordered_json laneletRulesJson(const geo::LaneletRules& r) {
+  nlohmann::ordered_json j;
+  j["lanelet"] = refJson(r.lanelet);
+  j["speed_limit_kmh"] = round2(r.speedLimit * 3.6);
+  if (r.intersection) j["intersection"] = *r.intersection;
+  if (r.approaches) j["approaches"] = *r.approaches;
+  if (r.turn != geo::Turn::Unknown) j["turn"] = geo::toString(r.turn);
+  if (!r.trafficLights.empty()) j["traffic_lights"] = r.trafficLights;
+  if (!r.stopLines.empty()) {
+    auto& stops = j["stop_lines"] = nlohmann::ordered_json::array();
+    for (const auto& s : r.stopLines) {
+      nlohmann::ordered_json x{{"s", round2(s.s)}, {"reason", geo::toString(s.reason)}, {"source", s.source}};
+      if (s.trafficLight) x["traffic_light"] = *s.trafficLight;
+      if (s.atLaneletEnd) x["at_lanelet_end"] = true;
+      if (s.fallback) x["fallback"] = true;
+      stops.push_back(x);
+    }
+  }
+  if (!r.conflicts.empty()) {
+    auto& conflicts = j["conflicts"] = nlohmann::ordered_json::array();
+    for (const auto& c : r.conflicts) {
+      nlohmann::ordered_json x{{"other", refJson(c.other)},
+                               {"kind", c.kind == geo::Conflict::Kind::Merging ? "merging" : "crossing"},
+                               {"ours", {round2(c.ours.min), round2(c.ours.max)}},
+                               {"theirs", {round2(c.theirs.min), round2(c.theirs.max)}},
+                               {"priority", priorityJson(c.priority)}};
+      if (c.priority.who == geo::RightOfWay::BySignal) {
+        x["both_green"] = priorityJson(c.bothGreen);
+        x["lights_off"] = priorityJson(c.lightsOff);
+      }
+      if (!c.ourLights.empty()) x["our_lights"] = c.ourLights;
+      if (!c.theirLights.empty()) x["their_lights"] = c.theirLights;
+      conflicts.push_back(x);
+    }
+  }
+  if (!r.crosswalks.empty()) {
+    auto& crosswalks = j["crosswalks"] = nlohmann::ordered_json::array();
+    for (const auto& c : r.crosswalks) {
+      crosswalks.push_back({{"crosswalk", c.crosswalk}, {"s", {round2(c.s.min), round2(c.s.max)}}});
+    }
+  }
+  return j;
+}
+
+nlohmann::ordered_json rulesJson(const geo::LoadedMap& loaded, const geo::TrafficRuleIndex& index,
+                                 std::optional<geo::Id> only) {
+  const geo::LaneletMap& map = loaded.map();
+  nlohmann::ordered_json j;
+  j["file"] = map.source();
+  if (!only) {
+    auto& lights = j["traffic_lights"] = nlohmann::ordered_json::array();
+    for (const auto& l : index.trafficLights()) {
+      nlohmann::ordered_json x{{"id", l.id}, {"active", l.active}};
+      if (l.position) x["position"] = {round2(l.position->x), round2(l.position->y)};
+      if (!l.direction.empty()) x["direction"] = l.direction;
+      if (l.program) {
+        auto& phases = x["program"]["phases"] = nlohmann::ordered_json::array();
+        for (const auto& p : l.program->phases) phases.push_back({{"color", geo::toString(p.color)}, {"duration_s", round2(p.duration)}});
+        x["program"]["time_offset_s"] = round2(l.program->timeOffset);
+      }
+      auto& controls = x["controls"] = nlohmann::ordered_json::array();
+      for (const auto& r : l.controls) controls.push_back(refJson(r));
+      auto& conflicting = x["conflicting"] = nlohmann::ordered_json::array();
+      for (const auto& c : l.conflicting) conflicting.push_back({{"light", c.light}, {"permissive", c.permissive}});
+      lights.push_back(x);
+    }
+    auto& intersections = j["intersections"] = nlohmann::ordered_json::array();
+    for (const auto& x : index.intersections()) {
+      nlohmann::ordered_json y{{"id", x.id}, {"declared", x.declared}};
+      auto& inside = y["lanelets"] = nlohmann::ordered_json::array();
+      for (const auto& r : x.lanelets) inside.push_back(refJson(r));
+      auto& incoming = y["incoming"] = nlohmann::ordered_json::array();
+      for (const auto& r : x.incoming) incoming.push_back(refJson(r));
+      y["traffic_lights"] = x.trafficLights;
+      y["crosswalks"] = x.crosswalks;
+      intersections.push_back(y);
+    }
+  }
+  auto& lanelets = j["lanelets"] = nlohmann::ordered_json::array();
+  for (const auto& r : index.lanelets()) {
+    if (only && r.lanelet.id != *only) continue;
+    const bool plain = r.stopLines.empty() && r.conflicts.empty() && r.crosswalks.empty() &&
+                       r.trafficLights.empty() && !r.intersection && !r.approaches;
+    if (plain && !only) continue;  // the speed limit alone is in every lanelet of `map info`
+    nlohmann::ordered_json x = laneletRulesJson(r);
+    if (only) {
+      // Asked for one lanelet: its neighbourhood too, to read the rules against.
+      const geo::DirectedLanelet& d = map.directedAt(r.lanelet);
+      for (const auto& [key, list] : {std::pair{"predecessors", &d.predecessors}, std::pair{"successors", &d.successors}}) {
+        auto& refs = x[key] = nlohmann::ordered_json::array();
+        for (const auto& ref : *list) refs.push_back(refJson(ref));
+      }
+    }
+    lanelets.push_back(x);
+  }
+  // The loader's warnings and the rules that could not be read as written.
+  auto& issues = j["issues"] = nlohmann::ordered_json::array();
+  for (const auto& i : loaded.issues) issues.push_back(i.describe());
+  for (const auto& i : index.issues()) issues.push_back(i.describe());
   return j;
 }
 
@@ -218,6 +353,15 @@ int runMap(arbiter::tools::Args args) {
 
   if (o.command == "info") {
     std::cout << info(*loaded).dump(2) << '\n';
+    return kExitOk;
+  }
+  if (o.command == "rules") {
+    const geo::TrafficRuleIndex index(map);
+    if (o.lanelet && map.lanelet(*o.lanelet) == nullptr) {
+      std::cerr << "arbiter map: " << o.file << ": no lanelet " << *o.lanelet << '\n';
+      return kExitBadInput;
+    }
+    std::cout << rulesJson(*loaded, index, o.lanelet).dump(2) << '\n';
     return kExitOk;
   }
 
@@ -311,6 +455,12 @@ int runMap(arbiter::tools::Args args) {
     }
   }
   for (const auto& c : corridors) svg.corridors.push_back(&c);
+  std::optional<geo::TrafficRuleIndex> rules;
+  if (o.drawRules) {
+    rules.emplace(map);
+    svg.rules = &*rules;
+  }
+  if (o.view) svg.viewport = o.view;
   if (loaded->scenario) {
     for (const auto& obstacle : loaded->scenario->obstacles) {
       const geo::PredictedObject p = geo::toPredictedObject(obstacle, loaded->scenario->timeStep);

@@ -16,12 +16,6 @@
 
 namespace arbiter::geometry {
 
-struct Interval {
-  double min = 0.0;
-  double max = 0.0;
-  bool contains(double v) const { return v >= min && v <= max; }
-};
-
 struct Shape {
   enum class Kind { Rectangle, Circle, Polygon };
   Kind kind = Kind::Rectangle;

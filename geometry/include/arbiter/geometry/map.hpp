@@ -46,6 +46,17 @@ struct LineString {
   Attributes attributes;
 };
 
+/// A stop line that a CommonRoad lanelet declares itself (<stopLine>). Lanelet2 stop lines are
+/// line strings referenced by regulatory elements (ref_line) instead.
+struct LaneletStopLine {
+  /// The line as in the file; empty when the file gives no points: the stop line is then the
+  /// lanelet's end (CommonRoad 2020a).
+  Polyline line;
+  std::string marking;      ///< solid, dashed, ... as in the file
+  std::vector<Id> signs;    ///< traffic signs that the stop line belongs to (stop, yield)
+  std::vector<Id> lights;   ///< traffic lights that the stop line belongs to
+};
+
 /// A lanelet in its stored orientation, bounds already re-oriented to run the same way.
 struct Lanelet {
   Id id = 0;
@@ -62,6 +73,7 @@ struct Lanelet {
   Polyline right;
   Polyline centre;
   std::vector<Id> regulatoryElements;
+  std::optional<LaneletStopLine> stopLine;  ///< CommonRoad only
   Attributes attributes;
 };
 
@@ -73,6 +85,26 @@ struct Area {
   Attributes attributes;
 };
 
+enum class SignalColor { Red, RedYellow, Yellow, Green, Inactive };
+std::string toString(SignalColor color);
+
+/// One phase of a fixed-time traffic light program.
+struct SignalPhase {
+  SignalColor color = SignalColor::Red;
+  double duration = 0.0;  ///< seconds
+};
+
+/// A fixed-time program (CommonRoad <cycle>): the phases repeat forever, and the first phase
+/// starts at t = timeOffset (as commonroad-io reads it), so at time t the light shows the phase
+/// that contains (t - timeOffset) modulo the cycle length, for any t, also t < timeOffset.
+struct SignalProgram {
+  std::vector<SignalPhase> phases;
+  double timeOffset = 0.0;  ///< seconds
+  double cycleLength() const;
+  /// Colour at time t (seconds); Inactive for a program without phases or of zero length.
+  SignalColor colorAt(double t) const;
+};
+
 struct RegulatoryElement {
   enum class Kind { TrafficLight, RightOfWay, SpeedLimit, TrafficSign, AllWayStop, Other };
   Id id = 0;
@@ -82,7 +114,35 @@ struct RegulatoryElement {
   std::map<std::string, std::vector<Id>> members;
   std::optional<double> speedLimit;  ///< m/s, for speed limits
   std::optional<Point2> position;    ///< CommonRoad signs and lights
+  /// Sign ids as in the file, one per sign element (CommonRoad trafficSignID, e.g. 205, R1-1;
+  /// Lanelet2: the subtypes of the sign ways it refers to, e.g. de205).
+  std::vector<std::string> signs;
+  /// Traffic lights: the fixed-time program when the file has one (CommonRoad <cycle>),
+  /// whether the light is in operation, and the directions it shows (CommonRoad <direction>).
+  std::optional<SignalProgram> program;
+  bool active = true;
+  std::string direction;
   Attributes attributes;
+};
+
+/// One arm of an intersection (CommonRoad <incoming>): the lanelets that lead into it, the
+/// lanelets by which they turn right, go straight or turn left, and the incoming on its left.
+struct IntersectionIncoming {
+  Id id = 0;
+  std::vector<Id> lanelets;
+  std::vector<Id> successorsRight;
+  std::vector<Id> successorsStraight;
+  std::vector<Id> successorsLeft;
+  /// CommonRoad isLeftOf, read as commonroad-io does: the incoming that lies on the left of
+  /// this one (the right-before-left rule then gives this incoming priority over that one).
+  std::optional<Id> leftOf;
+};
+
+/// An intersection declared by the map (CommonRoad <intersection>).
+struct Intersection {
+  Id id = 0;
+  std::vector<IntersectionIncoming> incomings;
+  std::vector<Id> crossings;  ///< lanelets (usually crosswalks) that cross the intersection
 };
 
 std::string toString(RegulatoryElement::Kind kind);
@@ -128,6 +188,8 @@ class LaneletMap {
   const std::vector<Lanelet>& lanelets() const;
   const std::vector<Area>& areas() const;
   const std::vector<RegulatoryElement>& regulatoryElements() const;
+  /// Intersections the file declares (CommonRoad); Lanelet2 maps declare none.
+  const std::vector<Intersection>& intersections() const;
 
   /// Lookups by id; nullptr if absent.
   const Lanelet* lanelet(Id id) const;
@@ -167,6 +229,7 @@ class MapBuilder {
   void addLanelet(Lanelet lanelet);
   void addArea(Area area);
   void addRegulatoryElement(RegulatoryElement element);
+  void addIntersection(Intersection intersection);
   void addSuccessor(Id from, Id to);
   enum class Side { Left, Right };
   void addNeighbour(Id from, Side side, Id to, bool sameDirection, bool laneChangeAllowed);

@@ -1,7 +1,7 @@
 #pragma once
 // SVG drawing of a lanelet map: areas, lanelets (filled by subtype), their bounds styled by line
 // type (curbs, solid, dashed, virtual), and optionally a route, corridors, boxes (obstacles,
-// ego) and markers. North is up; one SVG user unit is one metre scaled to the requested width.
+// ego), markers and the traffic rules of a TrafficRuleIndex. North is up; one SVG user unit is one metre scaled to the requested width.
 
 #include <optional>
 #include <ostream>
@@ -11,6 +11,7 @@
 #include "arbiter/geometry/corridor.hpp"
 #include "arbiter/geometry/map.hpp"
 #include "arbiter/geometry/routing.hpp"
+#include "arbiter/geometry/traffic_rules.hpp"
 
 namespace arbiter::geometry {
 
@@ -24,6 +25,10 @@ struct SvgOptions {
   std::vector<OrientedBox> egoBoxes;  ///< e.g. the ego of a planning problem (green)
   std::vector<Point2> markers;       ///< e.g. route start and goal
   std::optional<BoundingBox> viewport;  ///< part of the map to draw; all of it by default
+  /// Traffic rules to draw over the map: conflict zones (orange where we yield or it is
+  /// unknown, translucent), stop lines (red: light, blue: yield, black: stop), crosswalk
+  /// crossings (yellow) and traffic lights (circles).
+  const TrafficRuleIndex* rules = nullptr;
 };
 
 void writeSvg(std::ostream& out, const LaneletMap& map, const SvgOptions& options = {});

@@ -35,6 +35,16 @@ constexpr Point2 lerp(Point2 a, Point2 b, double t) { return a + (b - a) * t; }
 /// Angle wrapped to (-pi, pi].
 double normalizeAngle(double angle);
 
+/// A closed interval [min, max] (arc lengths, CommonRoad value sets, time steps).
+struct Interval {
+  double min = 0.0;
+  double max = 0.0;
+  bool contains(double v) const { return v >= min && v <= max; }
+  double length() const { return max - min; }
+  double centre() const { return 0.5 * (min + max); }
+  friend constexpr bool operator==(const Interval&, const Interval&) = default;
+};
+
 struct Pose2 {
   Point2 position;
   double yaw = 0.0;  ///< heading in radians, counter-clockwise from +x
