@@ -10,7 +10,7 @@
 namespace arbiter::behaviors {
 
 DrivingMap::DrivingMap(geometry::LaneletMap map)
-    : map_(std::move(map)), routing_(map_), locator_(map_) {}
+    : map_(std::move(map)), routing_(map_), locator_(map_), rules_(map_) {}
 
 std::shared_ptr<const DrivingMap> DrivingMap::create(geometry::LaneletMap map) {
   return std::shared_ptr<const DrivingMap>(new DrivingMap(std::move(map)));
@@ -79,9 +79,26 @@ planners::EgoState Environment::plannerEgo() const {
   return e;
 }
 
+SignalColor fromMap(geometry::SignalColor color) {
+  switch (color) {
+    case geometry::SignalColor::Red: return SignalColor::Red;
+    case geometry::SignalColor::RedYellow: return SignalColor::RedAmber;
+    case geometry::SignalColor::Yellow: return SignalColor::Amber;
+    case geometry::SignalColor::Green: return SignalColor::Green;
+    case geometry::SignalColor::Inactive: return SignalColor::Off;
+  }
+  return SignalColor::Unknown;
+}
+
 SignalColor Environment::signal(Id trafficLight) const {
   for (const auto& light : trafficLights) {
     if (light.id == trafficLight) return light.color;
+  }
+  if (map) {
+    if (const auto* light = map->rules().trafficLight(trafficLight)) {
+      if (!light->active) return SignalColor::Off;
+      if (light->program) return fromMap(light->program->colorAt(time));
+    }
   }
   return SignalColor::Unknown;
 }

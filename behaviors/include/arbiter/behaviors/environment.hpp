@@ -18,6 +18,7 @@
 #include "arbiter/geometry/locator.hpp"
 #include "arbiter/geometry/map.hpp"
 #include "arbiter/geometry/routing.hpp"
+#include "arbiter/geometry/traffic_rules.hpp"
 #include "arbiter/geometry/types.hpp"
 #include "arbiter/planners/types.hpp"
 
@@ -42,6 +43,7 @@ class DrivingMap {
   const geometry::LaneletMap& map() const { return map_; }
   const geometry::RoutingGraph& routing() const { return routing_; }
   const geometry::LaneletLocator& locator() const { return locator_; }
+  const geometry::TrafficRuleIndex& rules() const { return rules_; }
 
   DrivingMap(const DrivingMap&) = delete;
   DrivingMap& operator=(const DrivingMap&) = delete;
@@ -52,6 +54,7 @@ class DrivingMap {
   geometry::LaneletMap map_;
   geometry::RoutingGraph routing_;
   geometry::LaneletLocator locator_;
+  geometry::TrafficRuleIndex rules_;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -129,6 +132,9 @@ struct Object {
 enum class SignalColor : std::uint8_t { Unknown, Red, RedAmber, Amber, Green, Off };
 std::string_view toString(SignalColor color);
 
+/// The colour of the map's own signal program (CommonRoad cycles) in the behaviors' terms.
+SignalColor fromMap(geometry::SignalColor color);
+
 /// The current state of one traffic light (the id of the map's traffic light).
 struct TrafficLightState {
   Id id = 0;
@@ -202,7 +208,8 @@ struct Environment {
   }
   /// The planners' view of the ego's state.
   planners::EgoState plannerEgo() const;
-  /// The live state of a traffic light; Unknown when the snapshot does not say.
+  /// The live state of a traffic light: the snapshot's, else the map's fixed-time program at
+  /// the snapshot's time (CommonRoad cycles), else Unknown.
   SignalColor signal(Id trafficLight) const;
   const Object* object(Id id) const;
 };
