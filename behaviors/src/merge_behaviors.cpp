@@ -52,19 +52,29 @@ std::optional<MergeGap> findGap(const Environment& env, LaneletRef target, const
   const double laneSpeed = lane.speedLimitAt(egoS);
   std::optional<MergeGap> best;
   double bestDistance = 1e300;
+  const auto& gapRule = p.laneChange.gap;
+  const double egoLength = env.vehicle.length();
   auto consider = [&](const LaneObject* rear, const LaneObject* front) {
     const double rearEnd = rear ? rear->s + rear->half : egoS - p.searchBehind - 40.0;
     const double frontEnd = front ? front->s - front->half : egoS + p.searchAhead + 80.0;
     MergeGap g;
     g.length = frontEnd - rearEnd;
-    if (g.length < p.minUsableGap) return;
-    // The merge point: the rear part of the gap behind an open front, else the middle.
-    g.middle = front ? 0.5 * (rearEnd + frontEnd) : rearEnd + 0.5 * p.minUsableGap + p.laneChange.gap.minGapBehind;
-    if (!rear) g.middle = std::min(g.middle, frontEnd - 0.5 * p.minUsableGap);
+    g.speed = front && rear ? 0.5 * (front->speed + rear->speed) : front ? front->speed : rear ? rear->speed : laneSpeed;
+    // What the merge needs: the ego's length, the gap ahead, and behind it the larger of the
+    // minimum gap and the follower's time headway (judgeGap's rules at the gap's speed).
+    const double behind = std::max(gapRule.minGapBehind, gapRule.minTimeGapBehind * std::max(0.0, g.speed));
+    const double need = egoLength + gapRule.minGapAhead + behind;
+    if (g.length < std::max(p.minUsableGap, need)) return;
+    // The merge point: the ego's centre there leaves the needed gaps, the slack split evenly (an
+    // open end keeps 2 m of slack on its side).
+    const double slack = g.length - need;
+    if (rear && front) g.middle = rearEnd + behind + 0.5 * egoLength + 0.5 * slack;
+    else if (rear) g.middle = rearEnd + behind + 0.5 * egoLength + 2.0;
+    else if (front) g.middle = frontEnd - gapRule.minGapAhead - 0.5 * egoLength - 2.0;
+    else g.middle = egoS;
     if (g.middle < egoS - p.searchBehind || g.middle > egoS + p.searchAhead) return;
     g.front = front ? std::optional<Id>(front->id) : std::nullopt;
     g.rear = rear ? std::optional<Id>(rear->id) : std::nullopt;
-    g.speed = front && rear ? 0.5 * (front->speed + rear->speed) : front ? front->speed : rear ? rear->speed : laneSpeed;
     g.time = env.time;
     double distance = std::abs(g.middle - egoS);
     if (prefer && prefer->front == g.front && prefer->rear == g.rear) distance = -1.0;  // keep the chosen gap

@@ -141,7 +141,7 @@ class ChangeLane : public DrivingBehavior {
 struct MergeGap {
   std::optional<Id> front;  ///< object ahead of the gap (none: open end)
   std::optional<Id> rear;   ///< object behind the gap
-  double middle = 0.0;      ///< arc length of the gap's middle on the target lane at `time`
+  double middle = 0.0;      ///< m from the ego to the merge point in the gap (along the target lane), at `time`
   double speed = 0.0;       ///< m/s of the gap along the lane
   double length = 0.0;      ///< m bumper to bumper
   double time = 0.0;
