@@ -101,7 +101,7 @@ Command DrivingBehavior::corridorCommand(const Environment& env, CorridorRequest
 
   // Objects that enter the corridor ahead: leaders (on the target lane for a lane change).
   cc.objects = objectsInCorridor(env, corridor, request.laneChange ? ObjectRole::TargetLeader : ObjectRole::Leader,
-                                 params().planner.steps * params().planner.stepTime);
+                                 params().planner.steps * params().planner.stepTime, params().maxLeaders);
   for (auto& extra : request.extraObjects) {
     const auto same = std::find_if(cc.objects.begin(), cc.objects.end(), [&](const auto& o) { return o.id == extra.id; });
     if (same == cc.objects.end()) cc.objects.push_back(extra);

@@ -132,12 +132,11 @@ double egoArcLength(const Environment& env, const geometry::Corridor& corridor) 
 }
 
 std::vector<RelevantObject> objectsInCorridor(const Environment& env, const geometry::Corridor& corridor,
-                                              ObjectRole role, double horizon) {
-  std::vector<RelevantObject> found;
-  if (corridor.reference.size() < 2) return found;
+                                              ObjectRole role, double horizon, std::size_t limit) {
+  std::vector<std::pair<double, RelevantObject>> found;  // (arc length where it enters, object)
+  if (corridor.reference.size() < 2) return {};
   const double egoS = egoArcLength(env, corridor);
   for (const auto& o : env.predicted) {
-    bool relevant = false;
     for (const auto& state : o.prediction) {
       if (state.t > env.time + horizon) break;
       const auto p = corridor.reference.project(state.pose.position);
@@ -146,13 +145,16 @@ std::vector<RelevantObject> objectsInCorridor(const Environment& env, const geom
       const auto [left, right] = corridor.lateralLimitsAt(p.s);
       const double halfWidth = 0.5 * o.width;
       if (p.lateral - halfWidth <= left && p.lateral + halfWidth >= right) {
-        relevant = true;
+        found.push_back({p.s, {o.id, role}});
         break;
       }
     }
-    if (relevant) found.push_back({o.id, role});
   }
-  return found;
+  std::stable_sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  if (found.size() > limit) found.resize(limit);
+  std::vector<RelevantObject> out;
+  for (const auto& f : found) out.push_back(f.second);
+  return out;
 }
 
 int laneChangesNeededHere(const Environment& env) {

@@ -202,6 +202,10 @@ struct Parameters {
     o.maxIterations = 100;
     return o;
   }();
+  /// The planner follows at most this many objects of a corridor, those that enter it nearest
+  /// ahead of the ego (each adds a constraint per step; the nearest ones bound the ego anyway,
+  /// and the verifier checks the trajectory against every object).
+  std::size_t maxLeaders = 3;
   /// s: a behavior reuses its previous trajectory for up to this long when the ego is still on
   /// it and its inputs have not changed (event-triggered replanning; 0 plans every tick).
   double replanPeriod = 0.0;

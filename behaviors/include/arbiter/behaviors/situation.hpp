@@ -50,9 +50,10 @@ GapVerdict judgeGap(const geometry::LaneGaps& gaps, const GapAcceptance& accepta
                     double fraction = 1.0);
 
 /// Objects a corridor command must respect: those whose prediction enters the corridor ahead of
-/// the ego within the planner's horizon (moving or not). `role` is their role in the command.
+/// the ego within the planner's horizon (moving or not), the `limit` that enter nearest first.
+/// `role` is their role in the command.
 std::vector<RelevantObject> objectsInCorridor(const Environment& env, const geometry::Corridor& corridor,
-                                              ObjectRole role, double horizon = 5.0);
+                                              ObjectRole role, double horizon = 5.0, std::size_t limit = 3);
 
 /// The ego's arc length on a corridor's reference line.
 double egoArcLength(const Environment& env, const geometry::Corridor& corridor);
