@@ -15,6 +15,8 @@ arbiter_module(behaviors SOURCES
   src/parking_behaviors.cpp
   src/safe_stop.cpp
   src/emergency.cpp
+  src/harm.cpp
+  src/damage.cpp
   src/verifier.cpp
   src/graphs.cpp)
 target_link_libraries(arbiter_behaviors PUBLIC arbiter::arbitration arbiter::geometry arbiter::planners)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <tuple>
 
 #include "arbiter/planners/geometry_adapter.hpp"
@@ -27,6 +28,25 @@ planners::Trajectory fromNow(const planners::Trajectory& t, double now) {
 }
 
 }  // namespace
+
+double outsideCorridor(const Environment& env, const geometry::Corridor& corridor) {
+  if (corridor.reference.size() < 2) return 0.0;
+  // The planner's footprint model: equal circles along the ego's axis (planners/types.hpp).
+  const auto& v = env.vehicle.limits;
+  const int n = std::max(1, v.coveringCircles);
+  const double segment = v.length / n;
+  const double radius = std::hypot(0.5 * segment, 0.5 * v.width);
+  const double c = std::cos(env.ego.pose.yaw), sn = std::sin(env.ego.pose.yaw);
+  double worst = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double offset = -0.5 * v.length + segment * (k + 0.5);
+    const Point2 centre = env.ego.pose.position + Point2{c, sn} * offset;
+    const auto p = corridor.reference.project(centre);
+    const auto [left, right] = corridor.lateralLimitsAt(p.s);
+    worst = std::max({worst, p.lateral + radius - left, right - (p.lateral - radius)});
+  }
+  return worst;
+}
 
 void CorridorPlanning::forget() {
   previous_.reset();
@@ -84,6 +104,15 @@ void CorridorPlanning::plan(const Environment& env, Command& command) {
   start.acceleration = std::clamp(start.acceleration, limits.minAcceleration, limits.maxAcceleration);
   start.curvature = std::clamp(start.curvature, -limits.maxCurvature, limits.maxCurvature);
   start.speed = std::clamp(start.speed, 0.0, limits.maxSpeed);
+  // The footprint must start inside the corridor (the planner's bounds are hard from the first
+  // step on): an ego that is not, is told so at once instead of after a failed solve.
+  if (const auto outside = outsideCorridor(env, cc.corridor); outside > 0.2) {
+    char why[96];
+    std::snprintf(why, sizeof why, "the ego is %.2f m outside its corridor", outside);
+    command.plan.message = why;
+    command.plan.status = "not planned";
+    return;
+  }
   planners::CorridorProblem problem = planners::toCorridorProblem(cc.corridor, start);
   if (cc.speedCap) {
     for (double& v : problem.speedObjective) v = std::min(v, std::max(0.0, *cc.speedCap));

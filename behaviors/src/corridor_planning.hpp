@@ -15,6 +15,10 @@
 
 namespace arbiter::behaviors::detail {
 
+/// How far (m) the ego's footprint (the planner's covering circles) sticks out of the corridor's
+/// bounds now; 0 or less when it is inside.
+double outsideCorridor(const Environment& env, const geometry::Corridor& corridor);
+
 class CorridorPlanning {
  public:
   CorridorPlanning(planners::PlannerOptions options, double replanPeriod)

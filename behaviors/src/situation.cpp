@@ -175,4 +175,67 @@ std::optional<geometry::Side> neededChangeSide(const Environment& env) {
   return std::nullopt;
 }
 
+std::vector<geometry::TimedPose> timedPoses(const planners::Trajectory& trajectory, double horizon) {
+  std::vector<geometry::TimedPose> out;
+  if (trajectory.points.empty()) return out;
+  const double start = trajectory.points.front().time;
+  for (const auto& q : trajectory.points) {
+    if (q.time > start + horizon + 1e-9) break;
+    out.push_back({q.time, {{q.position.x(), q.position.y()}, q.heading}, q.speed});
+  }
+  return out;
+}
+
+std::optional<PredictedCollision> firstCollision(const Environment& env, const std::vector<geometry::TimedPose>& ego) {
+  if (ego.empty()) return std::nullopt;
+  std::vector<geometry::PredictedObject> objects = env.predicted;
+  const geometry::CollisionChecker checker(geometry::CollisionOptions{.distanceLimit = 20.0, .computeDistance = false});
+  for (std::size_t round = 0; round <= env.predicted.size(); ++round) {
+    const auto report = checker.check(env.vehicle.shape(), ego, objects);
+    if (!report.collision) return std::nullopt;
+    const Id hit = *report.firstCollisionObject;
+    const double t = *report.firstCollisionTime;
+    const auto it = std::find_if(objects.begin(), objects.end(), [&](const auto& o) { return o.id == hit; });
+    const auto egoState = std::find_if(ego.begin(), ego.end(), [&](const auto& s) { return s.t >= t - 1e-9; });
+    const auto objectState = it != objects.end() ? geometry::stateAt(*it, t) : std::nullopt;
+    if (objectState && egoState != ego.end()) {
+      const Point2 rel = objectState->pose.position - egoState->pose.position;
+      const double along = rel.x * std::cos(egoState->pose.yaw) + rel.y * std::sin(egoState->pose.yaw);
+      const double heading = geometry::normalizeAngle(objectState->pose.yaw - egoState->pose.yaw);
+      if (along < -0.25 * env.vehicle.length() && std::abs(heading) < 0.8 && objectState->speed > egoState->speed) {
+        objects.erase(it);
+        continue;
+      }
+    }
+    return PredictedCollision{hit, t};
+  }
+  return std::nullopt;
+}
+
+bool drivableAt(const Environment& env, Point2 p) {
+  if (!env.map) return false;
+  const auto& locator = env.map->locator();
+  const auto& map = env.map->map();
+  for (const Id id : locator.containing(p)) {
+    const auto* l = map.lanelet(id);
+    if (l != nullptr && l->vehicleAccess) return true;
+  }
+  for (const Id id : locator.areasContaining(p)) {
+    const auto* a = map.area(id);
+    if (a != nullptr && (a->subtype == "parking" || a->subtype == "exit")) return true;
+  }
+  return false;
+}
+
+bool footprintDrivable(const Environment& env, const geometry::OrientedBox& box, double inset) {
+  geometry::OrientedBox b = box;
+  b.length = std::max(0.1, b.length - 2 * inset);
+  b.width = std::max(0.1, b.width - 2 * inset);
+  const auto c = b.corners();
+  for (std::size_t i = 0; i < 4; ++i) {
+    if (!drivableAt(env, c[i]) || !drivableAt(env, geometry::lerp(c[i], c[(i + 1) % 4], 0.5))) return false;
+  }
+  return true;
+}
+
 }  // namespace arbiter::behaviors

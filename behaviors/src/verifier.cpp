@@ -6,6 +6,7 @@
 #include <string>
 
 #include "arbiter/behaviors/driving_behaviors.hpp"
+#include "arbiter/behaviors/situation.hpp"
 #include "arbiter/geometry/collision.hpp"
 
 namespace arbiter::behaviors {
@@ -25,31 +26,6 @@ bool finite(const planners::TrajectoryPoint& p) {
 }
 
 Point2 at(const planners::TrajectoryPoint& p) { return {p.position.x(), p.position.y()}; }
-
-/// Outline probes of a footprint shrunk by `inset`: corners and edge midpoints.
-std::vector<Point2> outline(const geometry::OrientedBox& box, double inset) {
-  geometry::OrientedBox b = box;
-  b.length = std::max(0.1, b.length - 2 * inset);
-  b.width = std::max(0.1, b.width - 2 * inset);
-  const auto c = b.corners();
-  std::vector<Point2> out(c.begin(), c.end());
-  for (std::size_t i = 0; i < 4; ++i) out.push_back(geometry::lerp(c[i], c[(i + 1) % 4], 0.5));
-  return out;
-}
-
-bool drivable(const Environment& env, Point2 p) {
-  const auto& locator = env.map->locator();
-  const auto& map = env.map->map();
-  for (const Id id : locator.containing(p)) {
-    const auto* l = map.lanelet(id);
-    if (l != nullptr && l->vehicleAccess) return true;
-  }
-  for (const Id id : locator.areasContaining(p)) {
-    const auto* a = map.area(id);
-    if (a != nullptr && (a->subtype == "parking" || a->subtype == "exit")) return true;
-  }
-  return false;
-}
 
 /// Indices of trajectory samples every `period` seconds, the last one included.
 std::vector<std::size_t> sampled(const planners::Trajectory& t, double period) {
@@ -100,10 +76,12 @@ Verdict checkKinematics(const Environment& env, const Command& command, const Ve
       return rejectf("curvature %.3f 1/m at t+%.1f s above %.3f", q.curvature, dt, v.maxCurvature);
     }
     const double lateral = q.speed * q.speed * std::abs(q.curvature);
-    if (lateral > v.maxLateralAcceleration + p.lateralAccelerationTolerance) {
-      return rejectf("lateral acceleration %.2f m/s^2 at t+%.1f s above %.1f", lateral, dt, v.maxLateralAcceleration);
+    const double lateralLimit = emergency ? p.emergencyLateralAcceleration : v.maxLateralAcceleration;
+    if (lateral > lateralLimit + p.lateralAccelerationTolerance) {
+      return rejectf("lateral acceleration %.2f m/s^2 at t+%.1f s above %.1f", lateral, dt, lateralLimit);
     }
-    if (i > 0) {
+    // The end of a stop is no commanded jerk: the deceleration ends with the motion.
+    if (i > 0 && std::abs(q.speed) > 0.1 && std::abs(pts[i - 1].speed) > 0.1) {
       const double jerk = (q.acceleration - pts[i - 1].acceleration) / (q.time - pts[i - 1].time);
       if (std::abs(jerk) > maxJerk) return rejectf("jerk %.1f m/s^3 at t+%.1f s above %.1f", jerk, dt, maxJerk - p.jerkTolerance);
     }
@@ -113,52 +91,23 @@ Verdict checkKinematics(const Environment& env, const Command& command, const Ve
 
 Verdict checkCollision(const Environment& env, const Command& command, const VerifierParameters& p) {
   if (command.damage) return Verdict::accept();  // emergency maneuvers are judged by expected damage
-  std::vector<geometry::TimedPose> ego;
-  for (const auto& q : command.trajectory.points) {
-    if (q.time > env.time + p.collisionHorizon + 1e-9) break;
-    ego.push_back({q.time, {at(q), q.heading}, q.speed});
-  }
-  if (ego.empty()) return Verdict::accept();
-  std::vector<geometry::PredictedObject> objects = env.predicted;
-  const geometry::CollisionChecker checker(geometry::CollisionOptions{.distanceLimit = 20.0, .computeDistance = false});
-  // A follower predicted (at constant speed) into the ego's rear is not a fault of the ego's
-  // trajectory: it is left out and the check repeated, at most a few times.
-  for (int round = 0; round < 4; ++round) {
-    const auto report = checker.check(env.vehicle.shape(), ego, objects);
-    if (!report.collision) return Verdict::accept();
-    const Id hit = *report.firstCollisionObject;
-    const double t = *report.firstCollisionTime;
-    const auto it = std::find_if(objects.begin(), objects.end(), [&](const auto& o) { return o.id == hit; });
-    const auto egoState = std::find_if(ego.begin(), ego.end(), [&](const auto& s) { return s.t >= t - 1e-9; });
-    const auto objectState = it != objects.end() ? geometry::stateAt(*it, t) : std::nullopt;
-    if (objectState && egoState != ego.end()) {
-      const Point2 rel = objectState->pose.position - egoState->pose.position;
-      const double along = rel.x * std::cos(egoState->pose.yaw) + rel.y * std::sin(egoState->pose.yaw);
-      const double heading = geometry::normalizeAngle(objectState->pose.yaw - egoState->pose.yaw);
-      const bool fromBehind = along < -0.25 * env.vehicle.length() && std::abs(heading) < 0.8 &&
-                              objectState->speed > egoState->speed;
-      if (fromBehind) {
-        objects.erase(it);
-        continue;
-      }
-    }
-    const auto* object = env.object(hit);
-    return rejectf("collision with %s %lld at t+%.1f s", object ? std::string(toString(object->type)).c_str() : "object",
-                   static_cast<long long>(hit), t - env.time);
-  }
-  return Verdict::accept();
+  const auto hit = firstCollision(env, timedPoses(command.trajectory, p.collisionHorizon));
+  if (!hit) return Verdict::accept();
+  const auto* object = env.object(hit->object);
+  return rejectf("collision with %s %lld at t+%.1f s", object ? std::string(toString(object->type)).c_str() : "object",
+                 static_cast<long long>(hit->object), hit->time - env.time);
 }
 
 Verdict checkDrivableArea(const Environment& env, const Command& command, const VerifierParameters& p) {
+  if (command.damage) return Verdict::accept();  // emergency maneuvers are charged a road-departure harm
   if (!env.map) return Verdict::reject("no map to check the drivable area against");
   const auto& pts = command.trajectory.points;
   for (const std::size_t i : sampled(command.trajectory, p.drivableSampling)) {
     const auto& q = pts[i];
     const geometry::OrientedBox box{at(q), q.heading, env.vehicle.length(), env.vehicle.width()};
-    for (const Point2 probe : outline(box, p.drivableTolerance)) {
-      if (!drivable(env, probe)) {
-        return rejectf("leaves the drivable area at t+%.1f s (%.1f, %.1f)", q.time - env.time, probe.x, probe.y);
-      }
+    if (!footprintDrivable(env, box, p.drivableTolerance)) {
+      return rejectf("leaves the drivable area at t+%.1f s (%.1f, %.1f)", q.time - env.time, q.position.x(),
+                     q.position.y());
     }
   }
   return Verdict::accept();

@@ -4,6 +4,7 @@
 // trajectory a planner made (Ipopt corridor planner, OMPL parking planner, stop profiles).
 // docs/behaviors.md describes every behavior: conditions, command, parameters, contracts.
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -34,6 +35,13 @@ struct SharedMemory {
     double time = 0.0;
   };
   std::vector<ServedStop> servedStops;
+  /// The expected damage each emergency option computed last, by behavior name, with the time:
+  /// the parts behind the costs of AvoidCollisionInLastResort in the trace.
+  struct DamageRecord {
+    double time = 0.0;
+    DamageEstimate estimate;
+  };
+  std::map<std::string, DamageRecord> damage;
   /// Notes a stop at a line within reach while the ego stands; forgets lines passed long ago.
   void update(const Environment& env, const IntersectionParameters& params);
   bool served(Id line) const;

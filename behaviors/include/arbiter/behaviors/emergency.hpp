@@ -1,7 +1,14 @@
 #pragma once
-// AvoidCollisionInLastResort = cost by expected damage {EmergencyStop, EvadeObject}.
+// AvoidCollisionInLastResort = cost by expected damage {EmergencyStop, EvadeObject}
+// (PAPER.md; docs/emergency.md). Both options share one invocation: a collision is predicted
+// within EmergencyParameters::ttcThreshold for the trajectory being driven, and a nominal stop
+// in the lane (within the corridor planner's deceleration and jerk bounds) cannot avoid it, so
+// no nominal behavior's verified trajectory can. Each option's command carries its expected
+// damage (damage.hpp) with the parts, which the cost arbitrator compares.
 
+#include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "arbiter/arbitration/arbitrator.hpp"
@@ -9,7 +16,24 @@
 
 namespace arbiter::behaviors {
 
-/// EmergencyStop: full braking along the lane when a collision is predicted.
+/// What the emergency check found.
+struct Threat {
+  bool needed = false;
+  std::optional<Id> object;      ///< the object of the first predicted collision
+  double timeToCollision = 0.0;  ///< s
+  std::string why;               ///< one line, e.g. "collision with pedestrian 7 in 1.6 s; a nominal stop hits it too"
+};
+
+/// The shared invocation of the emergency maneuvers.
+Threat emergencyThreat(const Environment& env, const Parameters& params);
+/// The trajectory the ego drives now: the snapshot's, else constant speed along its lane.
+planners::Trajectory drivenTrajectory(const Environment& env, double horizon);
+/// A stop in the lane within the nominal planner's bounds (its minimum acceleration and jerk).
+planners::Trajectory nominalStop(const Environment& env);
+
+/// EmergencyStop: full braking along the lane (VehicleParameters::emergencyDeceleration and
+/// emergencyJerk, 8 m/s^2 and 40 m/s^3 by default); never fails to produce a trajectory.
+/// Commitment: while a nominal stop still cannot avoid the predicted collision.
 class EmergencyStop final : public DrivingBehavior {
  public:
   EmergencyStop(std::string name, std::shared_ptr<const Parameters> params, std::shared_ptr<SharedMemory> memory);
@@ -18,13 +42,23 @@ class EmergencyStop final : public DrivingBehavior {
   Command command(const Environment& env, Time now) override;
 };
 
-/// EvadeObject: a lateral evasive maneuver around a predicted collision.
+/// EvadeObject: lateral evasive trajectories (planners/evasive.hpp: left and right, several
+/// offsets, durations and decelerations, also off the lane into any drivable space); each is
+/// judged by the same expected damage (with the road-departure harm where it leaves the drivable
+/// area), and the command is the best one. Commitment: while the threat lasts, and until the
+/// maneuver has ended (heading back along the lane).
 class EvadeObject final : public DrivingBehavior {
  public:
   EvadeObject(std::string name, std::shared_ptr<const Parameters> params, std::shared_ptr<SharedMemory> memory);
   bool invocation(const Environment& env, Time now) override;
   bool commitment(const Environment& env, Time now) override;
   Command command(const Environment& env, Time now) override;
+
+ protected:
+  void onLose() override { maneuverEnd_.reset(); }
+
+ private:
+  std::optional<double> maneuverEnd_;
 };
 
 /// The cost of AvoidCollisionInLastResort: the command's expected damage (NaN, so a failed

@@ -192,6 +192,9 @@ struct Environment {
   std::vector<Object> objects;
   std::optional<ParkingGoal> parkingGoal;
   std::vector<TrafficLightState> trafficLights;  ///< live signal states (absent: Unknown)
+  /// The trajectory the ego executes now (the last decision's), absolute times; empty when
+  /// unknown (the emergency behaviors then extrapolate the ego at constant speed along its lane).
+  planners::Trajectory driving;
 
   // Derived by prepare(); behaviors read these instead of recomputing them per behavior.
   std::optional<LaneletRef> egoLanelet;  ///< the route lanelet (else any lanelet) under the ego, heading-aligned

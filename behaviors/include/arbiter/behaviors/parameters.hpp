@@ -4,7 +4,9 @@
 // r_max_parking, r_min_freespace, r_min_parking) but publishes no values: the defaults below are
 // ours, each with the reasoning or the source it follows. docs/behaviors.md has the same table.
 
+#include "arbiter/behaviors/harm.hpp"
 #include "arbiter/planners/corridor_planner.hpp"
+#include "arbiter/planners/evasive.hpp"
 #include "arbiter/planners/stop_profiles.hpp"
 
 namespace arbiter::behaviors {
@@ -163,6 +165,22 @@ struct SafeStopParameters {
   double maxDeceleration = 4.0;
 };
 
+/// AvoidCollisionInLastResort = cost by expected damage {EmergencyStop, EvadeObject}
+/// (docs/emergency.md).
+struct EmergencyParameters {
+  /// s: a collision predicted for the trajectory being driven within this time, that a nominal
+  /// stop cannot avoid, calls for an emergency maneuver. 3 s: beyond it the nominal planner has
+  /// time to brake or change lanes; forward-collision warnings commonly use 2-3 s.
+  double ttcThreshold = 3.0;
+  /// s: the horizon of the expected damage and of the nominal-stop check.
+  double horizon = 5.0;
+  /// The evasive candidates (planners/evasive.hpp): offsets, durations, decelerations.
+  planners::EvasiveOptions evasive;
+  /// rad: EvadeObject is stable again (may leave control) once the ego's heading is within this
+  /// of its lane's.
+  double stableHeading = 0.05;
+};
+
 /// The verifier's checks (behaviors/verifier.hpp).
 struct VerifierParameters {
   double accelerationTolerance = 0.3;  ///< m/s^2 above the vehicle's limits
@@ -179,6 +197,9 @@ struct VerifierParameters {
   double drivableTolerance = 0.1;
   /// m: tolerance of the stop-line check (the ego's front may touch the line).
   double stopLineTolerance = 0.3;
+  /// m/s^2: the lateral acceleration emergency maneuvers may use (tyre-road friction of about
+  /// 0.8 g on dry asphalt leaves room for 6 m/s^2 while braking lightly).
+  double emergencyLateralAcceleration = 6.0;
 };
 
 /// Everything, with the defaults above. `automatedDrivingGraph(params)` and
@@ -192,14 +213,17 @@ struct Parameters {
   HighwayParameters highway;
   ParkingParameters parking;
   SafeStopParameters safeStop;
+  EmergencyParameters emergency;
+  HarmParameters harm;
   VerifierParameters verifier;
-  /// Ipopt corridor planner (docs/planners.md), with its time and iteration caps lowered for a
-  /// 10 Hz decision cycle: a converging solve takes 5-20 ms (docs/performance.md), one that has
-  /// not converged in 50 ms fails (its option fails, the next one is tried).
+  /// Ipopt corridor planner (docs/planners.md). A converging warm-started solve takes 2-10
+  /// iterations, a cold one 10-30; one that has not converged in 60 fails (its option fails, the next one is
+  /// tried). The cap is on iterations, not time, so that a decision does not depend on the
+  /// machine's load; the CPU-time cap stays as a safety net only.
   planners::PlannerOptions planner = [] {
     planners::PlannerOptions o;
-    o.maxCpuTime = 0.05;
-    o.maxIterations = 100;
+    o.maxIterations = 60;
+    o.maxCpuTime = 1.0;
     return o;
   }();
   /// The planner follows at most this many objects of a corridor, those that enter it nearest

@@ -65,6 +65,24 @@ int laneChangesNeededHere(const Environment& env);
 /// or none possible from here).
 std::optional<geometry::Side> neededChangeSide(const Environment& env);
 
+struct PredictedCollision {
+  Id object = 0;
+  double time = 0.0;  ///< absolute
+};
+/// The first collision of the ego moving along `ego` (absolute times) with a predicted object
+/// (FCL, time-aligned). A follower predicted at constant speed into the ego's rear is not the
+/// ego's doing: such objects are left out (rear end: behind the ego's rear quarter, heading
+/// within 45 degrees of the ego's, faster than it).
+std::optional<PredictedCollision> firstCollision(const Environment& env, const std::vector<geometry::TimedPose>& ego);
+/// The trajectory as the collision checker takes it, up to `horizon` seconds after its start.
+std::vector<geometry::TimedPose> timedPoses(const planners::Trajectory& trajectory, double horizon);
+
+/// Drivable space: vehicle lanelets, parking areas and exits (driveways).
+bool drivableAt(const Environment& env, Point2 p);
+/// The footprint, shrunk by `inset` on every side, lies on drivable space (its corners and edge
+/// midpoints are tested).
+bool footprintDrivable(const Environment& env, const geometry::OrientedBox& box, double inset);
+
 /// A pose inside the parking area where the ego's footprint is free (ParkNearGoal's validity
 /// test), aligned with the area's long axis, as near the area's centre as possible; nullopt when
 /// the ego fits nowhere. For choosing a parking goal in a lot.

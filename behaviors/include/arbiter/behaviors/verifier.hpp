@@ -8,9 +8,10 @@
 //   3. checkCollision      no collision over the horizon with the predicted objects (FCL)
 //   4. checkDrivableArea   the whole footprint stays on vehicle lanelets and parking areas
 //   5. checkTrafficRules   the speed limit; no crossing of a red light or an unserved stop line
-// Emergency maneuvers (Command::damage set) skip the collision check: their cost, the expected
-// damage, weighs collisions instead (docs/emergency.md), and they may use the emergency
-// deceleration.
+// Emergency maneuvers (Command::damage set) skip the collision and drivable-area checks: their
+// cost, the expected damage, weighs collisions and road departure instead (docs/emergency.md);
+// they may use the emergency deceleration, jerk and lateral acceleration. The jerk check skips
+// the samples where a stop ends (speed below 0.1 m/s): the deceleration ends with the motion.
 
 #include <memory>
 
