@@ -135,6 +135,23 @@ Covariance2 covarianceAt(const Object& o, double t) {
   return o.covariance.back();
 }
 
+namespace {
+
+/// One object's parts for the pair loop: its prediction's bounds grown by what can still collide.
+struct Candidate {
+  std::size_t index = 0;
+  double reach = 0.0;  ///< centre distance beyond which P = 0 exactly
+};
+
+/// The largest standard deviation of an object's position over its prediction.
+double maxSigma(const Object& o) {
+  double s = 0.0;
+  for (const auto& c : o.covariance) s = std::max({s, std::sqrt(std::max(0.0, c.xx)), std::sqrt(std::max(0.0, c.yy))});
+  return s;
+}
+
+}  // namespace
+
 DamageEstimate expectedDamage(const Environment& env, const planners::Trajectory& trajectory, const HarmParameters& h,
                               const DamageOptions& options) {
   DamageEstimate out;
@@ -142,17 +159,39 @@ DamageEstimate expectedDamage(const Environment& env, const planners::Trajectory
   const double start = trajectory.points.front().time;
   const double egoMass = env.vehicle.mass;
   const double occupants = std::max(1, env.vehicle.occupants);
+  const double egoHalfDiagonal = 0.5 * std::hypot(env.vehicle.length(), env.vehicle.width());
+  std::size_t last = 0;
+  geometry::BoundingBox egoBounds;
+  for (; last < trajectory.points.size() && trajectory.points[last].time <= start + options.horizon + 1e-9; ++last) {
+    egoBounds.extend(Point2{trajectory.points[last].position.x(), trajectory.points[last].position.y()});
+  }
+  // Broad phase: objects whose whole prediction stays out of reach of the whole trajectory.
+  std::vector<Candidate> near;
   for (std::size_t k = 0; k < env.objects.size() && k < env.predicted.size(); ++k) {
     const Object& o = env.objects[k];
-    const auto& predicted = env.predicted[k];
+    // Beyond this centre distance rectangleProbability's own 8-sigma rule gives 0: the region's
+    // half diagonal is at most the ego's plus sqrt(2) times the object's, and a standard deviation
+    // in the ego's frame at most sqrt(2) times the largest one in the map's.
+    const double reach = egoHalfDiagonal + std::numbers::sqrt2 * 0.5 * std::hypot(o.length, o.width) +
+                         8.0 * std::numbers::sqrt2 * maxSigma(o) + 1e-6;
+    geometry::BoundingBox b;
+    for (const auto& s : env.predicted[k].prediction) b.extend(s.pose.position);
+    if (b.inflated(reach).intersects(egoBounds)) near.push_back({k, reach});
+  }
+  for (const Candidate& cand : near) {
+    const Object& o = env.objects[cand.index];
+    const auto& predicted = env.predicted[cand.index];
     DamageTerm best;
     best.object = o.id;
     const double mass = objectMass(o, h);
-    for (const auto& q : trajectory.points) {
-      if (q.time > start + options.horizon + 1e-9) break;
+    for (std::size_t i = 0; i < last; ++i) {
+      const auto& q = trajectory.points[i];
       const auto state = geometry::stateAt(predicted, q.time);
       if (!state) continue;
-      const geometry::OrientedBox ego{{q.position.x(), q.position.y()}, q.heading, env.vehicle.length(), env.vehicle.width()};
+      const Point2 egoCentre{q.position.x(), q.position.y()};
+      const Point2 toObject = state->pose.position - egoCentre;
+      if (std::abs(toObject.x) > cand.reach || std::abs(toObject.y) > cand.reach) continue;  // P = 0 exactly
+      const geometry::OrientedBox ego{egoCentre, q.heading, env.vehicle.length(), env.vehicle.width()};
       const double p = collisionProbability(ego, state->pose, o.length, o.width, covarianceAt(o, q.time));
       if (!(p > 0.0)) continue;
       // Velocities (a reversing ego moves against its heading), the angle pdof between the ego's
@@ -163,7 +202,6 @@ DamageEstimate expectedDamage(const Environment& env, const planners::Trajectory
       const double pdof = std::remainder(egoDir - (objDir + std::numbers::pi), 2.0 * std::numbers::pi);
       const double closing = closingSpeed(std::abs(ve), std::abs(vo), pdof);
       const auto [dvEgo, dvOther] = deltaV(closing, egoMass, mass);
-      const Point2 toObject = state->pose.position - ego.centre;
       const double egoBearing = std::atan2(toObject.y, toObject.x) - q.heading;
       const double objectBearing = std::atan2(-toObject.y, -toObject.x) - state->pose.yaw;
       const double harmEgo = injuryProbability(dvEgo, impactArea(egoBearing), h);
@@ -189,8 +227,8 @@ DamageEstimate expectedDamage(const Environment& env, const planners::Trajectory
   if (options.roadDeparture && env.map) {
     // The first sample, every half second, whose footprint leaves the drivable area.
     double next = start;
-    for (const auto& q : trajectory.points) {
-      if (q.time > start + options.horizon + 1e-9) break;
+    for (std::size_t i = 0; i < last; ++i) {
+      const auto& q = trajectory.points[i];
       if (q.time + 1e-9 < next) continue;
       next = q.time + 0.5;
       const geometry::OrientedBox box{{q.position.x(), q.position.y()}, q.heading, env.vehicle.length(), env.vehicle.width()};

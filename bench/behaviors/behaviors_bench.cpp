@@ -15,7 +15,11 @@
 #include <vector>
 
 #include "arbiter/arbitration/trace.hpp"
+#include "arbiter/behaviors/damage.hpp"
 #include "arbiter/behaviors/graphs.hpp"
+#include "arbiter/planners/evasive.hpp"
+#include "arbiter/planners/geometry_adapter.hpp"
+#include "arbiter/planners/stop_profiles.hpp"
 #include "arbiter/geometry/load.hpp"
 
 namespace {
@@ -157,6 +161,48 @@ void BM_FullGraphTick(benchmark::State& state) {
   state.counters["route_m"] = w->route->length();
 }
 BENCHMARK(BM_FullGraphTick)->Arg(1)->Arg(0)->ArgName("trace")->Unit(benchmark::kMillisecond)->Iterations(300);
+
+/// Expected damage of 2 options x 5 evasive candidates (10 trajectories of 50 steps) against 20
+/// predicted vehicles around the ego, road departure included (issue #12's target: under 1 ms).
+void BM_ExpectedDamage(benchmark::State& state) {
+  const World* w = world();
+  if (w == nullptr) {
+    state.SkipWithError("real data absent: ../shared/data/lanelet2/mapping_example.osm");
+    return;
+  }
+  const beh::Environment& env = w->snapshots.front();
+  std::vector<arbiter::planners::ObjectPrediction> objects;
+  for (const auto& o : env.predicted) objects.push_back(arbiter::planners::toObjectPrediction(o, env.time));
+  arbiter::planners::EvasiveOptions options;
+  options.offsets = {-3.5, -2.5, -1.5, 1.5, 2.5};
+  options.durations = {2.0};
+  options.decelerations = {0.0};
+  const auto path = beh::egoLanePath(env);
+  std::vector<arbiter::planners::Trajectory> trajectories;
+  for (int option = 0; option < 2; ++option) {
+    for (const auto& c : arbiter::planners::evasiveCandidates(env.plannerEgo(), path, objects, env.vehicle.limits, options)) {
+      auto t = c.trajectory;
+      if (t.points.size() > 50) t.points.resize(50);
+      trajectories.push_back(std::move(t));
+    }
+  }
+  const beh::HarmParameters harm;
+  std::size_t terms = 0;
+  for (auto _ : state) {
+    double total = 0.0;
+    for (const auto& t : trajectories) {
+      const auto d = beh::expectedDamage(env, t, harm);
+      total += d.total;
+      terms += d.terms.size();
+    }
+    benchmark::DoNotOptimize(total);
+  }
+  state.counters["trajectories"] = static_cast<double>(trajectories.size());
+  state.counters["objects"] = static_cast<double>(env.objects.size());
+  state.counters["steps"] = static_cast<double>(trajectories.front().points.size());
+  state.counters["terms_per_run"] = static_cast<double>(terms) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_ExpectedDamage)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

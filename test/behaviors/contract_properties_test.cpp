@@ -7,12 +7,15 @@
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "arbiter/arbitration/describe.hpp"
+#include "arbiter/behaviors/damage.hpp"
 #include "arbiter/behaviors/emergency.hpp"
+#include "arbiter/planners/stop_profiles.hpp"
 #include "arbiter/behaviors/graphs.hpp"
 #include "arbiter/behaviors/situation.hpp"
 #include "support.hpp"
@@ -210,6 +213,78 @@ RC_GTEST_FIXTURE_PROP(BehaviorContracts, EveryTickDecidesWithoutContractBreach, 
       RC_ASSERT(finiteTrajectory(*decision.command));
     }
   }
+}
+
+}  // namespace
+}  // namespace arbiter::behaviors
+
+// --- Expected damage (docs/emergency.md) as properties -------------------------------------------
+
+namespace arbiter::behaviors {
+namespace {
+
+rc::Gen<Covariance2> genCovariance() {
+  return rc::gen::exec([] {
+    const double sx = *rc::gen::inRange(0, 3000) / 1000.0, sy = *rc::gen::inRange(0, 3000) / 1000.0;
+    const double rho = *rc::gen::inRange(-999, 1000) / 1000.0;
+    return Covariance2{sx * sx, rho * sx * sy, sy * sy};
+  });
+}
+
+RC_GTEST_PROP(DamageProperties, CollisionProbabilityLiesInTheUnitInterval, ()) {
+  const geometry::OrientedBox ego{{0.0, 0.0}, *rc::gen::inRange(-314, 315) / 100.0, *rc::gen::inRange(1, 200) / 10.0,
+                                  *rc::gen::inRange(1, 40) / 10.0};
+  const Pose2 pose{{*rc::gen::inRange(-300, 301) / 10.0, *rc::gen::inRange(-300, 301) / 10.0},
+                   *rc::gen::inRange(-314, 315) / 100.0};
+  const double p = collisionProbability(ego, pose, *rc::gen::inRange(0, 200) / 10.0, *rc::gen::inRange(0, 40) / 10.0,
+                                        *genCovariance());
+  RC_ASSERT(std::isfinite(p));
+  RC_ASSERT(p >= 0.0);
+  RC_ASSERT(p <= 1.0);
+}
+
+RC_GTEST_PROP(DamageProperties, HarmIsNonNegativeAndNonDecreasingInDeltaV, ()) {
+  const HarmParameters h;
+  const double a = *rc::gen::inRange(0, 100000) / 1000.0;
+  const double b = a + *rc::gen::inRange(0, 100000) / 1000.0;
+  for (const auto area : {ImpactArea::Front, ImpactArea::Side, ImpactArea::Rear}) {
+    RC_ASSERT(injuryProbability(a, area, h) >= 0.0);
+    RC_ASSERT(injuryProbability(a, area, h) <= injuryProbability(b, area, h));
+  }
+  RC_ASSERT(vulnerableInjuryProbability(a, h) >= 0.0);
+  RC_ASSERT(vulnerableInjuryProbability(a, h) <= vulnerableInjuryProbability(b, h));
+}
+
+RC_GTEST_FIXTURE_PROP(BehaviorContracts, ExpectedDamageIsFiniteForEveryGeneratedEnvironment, ()) {
+  const Environment env = *genEnvironment();
+  const auto stop = planners::emergencyStop(env.plannerEgo(), egoLanePath(env), env.vehicle.limits);
+  const auto d = expectedDamage(env, stop, HarmParameters{});
+  RC_ASSERT(std::isfinite(d.total));
+  RC_ASSERT(d.total >= 0.0);
+  for (const auto& t : d.terms) RC_ASSERT(t.probability >= 0.0 && t.probability <= 1.0);
+}
+
+RC_GTEST_FIXTURE_PROP(BehaviorContracts, ExpectedDamageIsZeroWhenNoObjectCanBeReached, ()) {
+  Environment env = *genEnvironment();
+  // Move every object beyond what the horizon can reach: both parties' speeds over 5 s, both
+  // footprints' half diagonals and 8 standard deviations of its largest covariance.
+  const double horizon = 5.0;
+  const auto stop = planners::emergencyStop(env.plannerEgo(), egoLanePath(env), env.vehicle.limits);
+  for (auto& o : env.objects) {
+    double sigma = 0.0;
+    for (const auto& c : o.covariance) sigma = std::max({sigma, std::sqrt(c.xx), std::sqrt(c.yy)});
+    const double reach = (std::abs(env.ego.speed) + std::abs(o.speed)) * horizon +
+                         0.5 * std::hypot(env.vehicle.length(), env.vehicle.width()) + 0.5 * std::hypot(o.length, o.width) +
+                         8.0 * sigma + 1.0;
+    const Point2 shift{2.0 * reach + 100.0, 0.0};
+    o.pose.position = o.pose.position + shift;
+    for (auto& s : o.prediction) s.pose.position = s.pose.position + shift;
+  }
+  env.prepare();
+  DamageOptions options;
+  options.horizon = horizon;
+  options.roadDeparture = false;
+  RC_ASSERT(expectedDamage(env, stop, HarmParameters{}, options).total == 0.0);
 }
 
 }  // namespace
