@@ -101,6 +101,47 @@ PredictedObject toPredictedObject(const Obstacle& obstacle, double timeStep) {
       break;
     }
   }
+  // Set-based states: the one box must cover every position and orientation of every state's
+  // set (conservative), so it grows by the largest such extent around the state's centre.
+  const double baseLength = o.length;
+  const double baseWidth = o.width;
+  auto cover = [&](const ObstacleState& s) {
+    const double delta = s.orientationSet ? std::min(0.5 * s.orientationSet->length(), 0.5 * std::numbers::pi) : 0.0;
+    double halfLength = 0.5 * (baseLength * std::cos(delta) + baseWidth * std::sin(delta));
+    double halfWidth = 0.5 * (baseLength * std::sin(delta) + baseWidth * std::cos(delta));
+    double along = 0.0;
+    double across = 0.0;
+    const Point2 u{std::cos(s.orientation), std::sin(s.orientation)};
+    const Point2 v{-u.y, u.x};
+    auto reach = [&](Point2 p) {
+      along = std::max(along, std::abs(dot(p - s.position, u)));
+      across = std::max(across, std::abs(dot(p - s.position, v)));
+    };
+    for (const Shape& set : s.positionSet) {
+      switch (set.kind) {
+        case Shape::Kind::Rectangle: {
+          const OrientedBox box{set.centre, set.orientation, set.length, set.width};
+          for (const Point2& c : box.corners()) reach(c);
+          break;
+        }
+        case Shape::Kind::Circle:
+          reach(set.centre + u * set.radius);
+          reach(set.centre - u * set.radius);
+          reach(set.centre + v * set.radius);
+          reach(set.centre - v * set.radius);
+          break;
+        case Shape::Kind::Polygon:
+          for (const Point2& p : set.vertices) reach(p);
+          break;
+      }
+    }
+    halfLength += along;
+    halfWidth += across;
+    o.length = std::max(o.length, 2.0 * halfLength);
+    o.width = std::max(o.width, 2.0 * halfWidth);
+  };
+  cover(obstacle.initial);
+  for (const ObstacleState& s : obstacle.trajectory) cover(s);
   auto add = [&](const ObstacleState& s) {
     // The shape's centre is given in the obstacle's frame.
     const double c = std::cos(s.orientation);

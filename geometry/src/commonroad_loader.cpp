@@ -1,5 +1,7 @@
 #include <algorithm>
+#include <cmath>
 #include <fstream>
+#include <numbers>
 #include <set>
 #include <sstream>
 #include <unordered_map>
@@ -555,43 +557,78 @@ class CommonRoadReader {
     return std::nullopt;
   }
 
-  /// An exact state: position point, orientation, time step; velocity and acceleration optional.
+  /// A state: position (a point, or a set of shapes), orientation, time step (exact integer);
+  /// velocity and acceleration optional. Sets and intervals give their centre as the value and
+  /// are kept as the state's uncertainty.
   std::optional<ObstacleState> state(const pugi::xml_node& n, const char* element, Id id) {
     ObstacleState s;
-    const pugi::xml_node p = n.child("position").child("point");
-    if (!p) {
-      fail(n, element, id, "state has no exact position point");
+    const pugi::xml_node position = n.child("position");
+    if (!position) {
+      fail(n, element, id, "state has no position");
       return std::nullopt;
     }
-    const auto pos = point(p, element, id);
+    bool ok = true;
+    if (const pugi::xml_node p = position.child("point")) {
+      const auto pos = point(p, element, id);
+      ok = pos.has_value();
+      if (pos) s.position = *pos;
+    } else {
+      for (const pugi::xml_node c : position.children()) {
+        const std::string_view name = c.name();
+        if (name != "rectangle" && name != "circle" && name != "polygon") continue;
+        pugi::xml_document one;  // shape() looks for its child by name
+        one.append_copy(c);
+        auto shapeSet = shape(one, element, id);
+        if (!shapeSet) {
+          ok = false;
+          continue;
+        }
+        s.positionSet.push_back(*shapeSet);
+      }
+      if (ok && s.positionSet.empty()) {
+        fail(position, element, id, "state position is neither a point nor rectangles, circles or polygons");
+        return std::nullopt;
+      }
+      // The set's centre: the area-weighted centroid of its shapes.
+      double total = 0.0;
+      Point2 sum;
+      for (const Shape& part : s.positionSet) {
+        const double w = std::max(area(part), 1e-12);
+        sum = sum + centroid(part) * w;
+        total += w;
+      }
+      if (total > 0.0) s.position = sum * (1.0 / total);
+    }
     // Plain values instead of optionals: GCC 12 warns falsely about optional<Interval> here.
     Interval time{-1.0, -2.0};
-    Interval yaw{0.0, -1.0};
     if (n.child("time")) time = interval(n.child("time"), element, id, "time").value_or(time);
-    if (n.child("orientation")) {
-      yaw = interval(n.child("orientation"), element, id, "orientation").value_or(yaw);
-    }
-    if (!pos) return std::nullopt;
+    if (!ok) return std::nullopt;
     if (time.min != time.max || time.min < 0.0 || time.min != std::floor(time.min)) {
       fail(n, element, id, "state has no exact integer time step");
       return std::nullopt;
     }
-    if (yaw.min > yaw.max) {
-      fail(n, element, id, "state has no exact orientation");
-      return std::nullopt;
-    }
-    s.position = *pos;
     s.timeStep = static_cast<int>(time.min);
-    s.orientation = yaw.min;
-    if (n.child("velocity")) {
-      const auto v = interval(n.child("velocity"), element, id, "velocity");
-      if (!v) return std::nullopt;
-      s.velocity = v->min;
-    }
-    if (n.child("acceleration")) {
-      const auto a = interval(n.child("acceleration"), element, id, "acceleration");
-      if (!a) return std::nullopt;
-      s.acceleration = a->min;
+    struct Value {
+      const char* tag;
+      double* value;
+      std::optional<Interval>* set;
+      bool required;
+    };
+    for (const Value& v : {Value{"orientation", &s.orientation, &s.orientationSet, true},
+                           Value{"velocity", &s.velocity, &s.velocitySet, false},
+                           Value{"acceleration", &s.acceleration, &s.accelerationSet, false}}) {
+      const pugi::xml_node node = n.child(v.tag);
+      if (!node) {
+        if (v.required) {
+          fail(n, element, id, std::string("state has no ") + v.tag);
+          return std::nullopt;
+        }
+        continue;
+      }
+      const auto i = interval(node, element, id, v.tag);
+      if (!i) return std::nullopt;
+      *v.value = i->centre();
+      if (i->min != i->max) *v.set = *i;
     }
     return s;
   }
@@ -708,6 +745,40 @@ class CommonRoadReader {
 };
 
 }  // namespace
+
+double area(const Shape& shape) {
+  switch (shape.kind) {
+    case Shape::Kind::Rectangle: return shape.length * shape.width;
+    case Shape::Kind::Circle: return std::numbers::pi * shape.radius * shape.radius;
+    case Shape::Kind::Polygon: {
+      double twice = 0.0;
+      const auto& v = shape.vertices;
+      for (std::size_t i = 0; i < v.size(); ++i) twice += cross(v[i], v[(i + 1) % v.size()]);
+      return 0.5 * std::abs(twice);
+    }
+  }
+  return 0.0;
+}
+
+Point2 centroid(const Shape& shape) {
+  if (shape.kind != Shape::Kind::Polygon) return shape.centre;
+  const auto& v = shape.vertices;
+  double twice = 0.0;
+  Point2 sum;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const Point2 a = v[i];
+    const Point2 b = v[(i + 1) % v.size()];
+    const double c = cross(a, b);
+    twice += c;
+    sum = sum + (a + b) * c;
+  }
+  if (std::abs(twice) < 1e-12) {
+    Point2 mean;
+    for (const Point2& p : v) mean = mean + p * (1.0 / static_cast<double>(v.size()));
+    return mean;
+  }
+  return sum * (1.0 / (3.0 * twice));
+}
 
 Scenario loadCommonRoad(const std::filesystem::path& path, const LoadOptions& options) {
   std::vector<LoadIssue> issues;

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "arbiter/geometry/collision.hpp"
 #include "arbiter/geometry/commonroad.hpp"
 #include "arbiter/geometry/lanelet2.hpp"
 #include "arbiter/geometry/load.hpp"
@@ -250,6 +251,53 @@ TEST(geometry_CommonRoadDetails, SpeedLimitsFromSigns) {
   ARBITER_REQUIRE_DATA(path);
   const Scenario s = loadCommonRoad(path);
   EXPECT_NEAR(s.map.laneletAt(43349).speedLimit, 15.6464, 1e-6);
+}
+
+TEST(geometry_CommonRoadDetails, SetBasedStatesTakeTheCentreAndKeepTheSet) {
+  // test/geometry/data/cr_set_based_2018b.xml, numbers from its header comment.
+  const Scenario s = loadCommonRoad(corpus("cr_set_based_2018b.xml"));
+  ASSERT_EQ(s.obstacles.size(), 2u);
+  const Obstacle& o = s.obstacles.front();
+  EXPECT_EQ(o.id, 10);
+  EXPECT_FALSE(o.initial.exact());
+  EXPECT_NEAR(o.initial.position.x, 30.0, 1e-12);
+  EXPECT_NEAR(o.initial.position.y, 1.75, 1e-12);
+  ASSERT_EQ(o.initial.positionSet.size(), 1u);
+  EXPECT_EQ(o.initial.positionSet.front().kind, Shape::Kind::Rectangle);
+  EXPECT_DOUBLE_EQ(o.initial.positionSet.front().length, 2.0);
+  ASSERT_TRUE(o.initial.orientationSet);
+  EXPECT_EQ(*o.initial.orientationSet, (Interval{-0.1, 0.1}));
+  EXPECT_NEAR(o.initial.orientation, 0.0, 1e-12);
+  ASSERT_TRUE(o.initial.velocitySet);
+  EXPECT_EQ(*o.initial.velocitySet, (Interval{18.0, 22.0}));
+  EXPECT_NEAR(o.initial.velocity, 20.0, 1e-12);
+  EXPECT_FALSE(o.initial.accelerationSet);
+  ASSERT_EQ(o.trajectory.size(), 3u);
+  EXPECT_EQ(o.trajectory[0].positionSet.front().kind, Shape::Kind::Circle);
+  EXPECT_NEAR(o.trajectory[0].position.x, 32.0, 1e-12);
+  EXPECT_TRUE(o.trajectory[0].orientationSet == std::nullopt);
+  EXPECT_EQ(o.trajectory[1].positionSet.front().kind, Shape::Kind::Polygon);
+  EXPECT_NEAR(o.trajectory[1].position.x, 33.0, 1e-12);  // the triangle's centroid
+  EXPECT_NEAR(o.trajectory[1].position.y, 2.0, 1e-12);
+  ASSERT_EQ(o.trajectory[2].positionSet.size(), 2u);  // two rectangles of equal area
+  EXPECT_NEAR(o.trajectory[2].position.x, 36.0, 1e-12);
+  EXPECT_TRUE(s.obstacles[1].initial.exact());
+  EXPECT_TRUE(s.planningProblems.front().initial.exact());
+
+  // A prediction has one box for all its states, so it grows to cover every state's set
+  // around the 4.5 x 1.8 m car. The initial rectangle (2 x 1 m) with +-0.1 rad needs
+  // 4.5 cos 0.1 + 1.8 sin 0.1 + 2 = 6.66 m; the triangle reaches 2 m ahead, behind and to the
+  // left of its centroid: 4.5 + 4 = 8.5 m long and 1.8 + 4 = 5.8 m wide.
+  const PredictedObject p = toPredictedObject(o, s.timeStep);
+  EXPECT_NEAR(p.prediction.front().pose.position.x, 30.0, 1e-12);
+  EXPECT_NEAR(p.length, 8.5, 1e-9);
+  EXPECT_NEAR(p.width, 5.8, 1e-9);
+  Obstacle initialOnly = o;
+  initialOnly.trajectory.clear();
+  const PredictedObject q = toPredictedObject(initialOnly, s.timeStep);
+  EXPECT_NEAR(q.length, 4.5 * std::cos(0.1) + 1.8 * std::sin(0.1) + 2.0, 1e-9);
+  EXPECT_NEAR(q.width, 4.5 * std::sin(0.1) + 1.8 * std::cos(0.1) + 1.0, 1e-9);
+  EXPECT_DOUBLE_EQ(toPredictedObject(s.obstacles[1], s.timeStep).length, 4.0);
 }
 
 // --- Broken files -----------------------------------------------------------------------------

@@ -3,7 +3,8 @@
 // predecessors/successors, line markings, traffic signs and lights), static and dynamic
 // obstacles with their shapes and recorded trajectories, and the planning problems (initial
 // state, goal region). 2018b writes obstacles as <obstacle> with a <role>; 2020a as
-// <dynamicObstacle>/<staticObstacle>. Consecutive duplicate bound points are removed.
+// <dynamicObstacle>/<staticObstacle>. Consecutive duplicate bound points are removed. States may
+// be set-based (a position set, value intervals): their centre is the value, the set is kept.
 
 #include <filesystem>
 #include <optional>
@@ -27,13 +28,29 @@ struct Shape {
   std::vector<Point2> vertices;  ///< polygon
 };
 
+/// Area and centroid of a shape in its own frame (rectangles and circles: their centre;
+/// polygons: the centroid of their area, or of their vertices if the area is zero).
+double area(const Shape& shape);
+Point2 centroid(const Shape& shape);
+
 /// A recorded or initial state; time is in time steps as in the file (seconds = step * dt).
+/// Set-based states (CommonRoad 2018b and 2020a allow a position as rectangles, circles or
+/// polygons, and an orientation, velocity or acceleration as an interval): the value is the
+/// set's centre (the area-weighted centroid of the shapes, the interval's middle) and the set
+/// is kept beside it as the state's uncertainty.
 struct ObstacleState {
   int timeStep = 0;
   Point2 position;
   double orientation = 0.0;
   double velocity = 0.0;
   double acceleration = 0.0;
+  std::vector<Shape> positionSet;  ///< absolute shapes; empty for an exact position
+  std::optional<Interval> orientationSet;
+  std::optional<Interval> velocitySet;
+  std::optional<Interval> accelerationSet;
+  bool exact() const {
+    return positionSet.empty() && !orientationSet && !velocitySet && !accelerationSet;
+  }
 };
 
 struct Obstacle {
