@@ -474,7 +474,27 @@ class CommonRoadReader {
     if (hasErrors({issues_.begin() + static_cast<long>(before), issues_.end()})) return;
 
     l.speedLimit = speed.value_or(options_.defaultSpeedLimit);
+    // 2020a road users: cars may drive a lanelet if its users (one-way or bidirectional)
+    // include a motor vehicle, and both ways if its bidirectional users do. Without user
+    // elements (2018b, most files) a lanelet is one-way for everybody.
     l.oneWay = true;
+    const auto users = [&](const char* tag) {
+      std::vector<std::string> out;
+      for (const pugi::xml_node u : n.children(tag)) out.push_back(u.text().get());
+      return out;
+    };
+    const std::vector<std::string> oneWayUsers = users("userOneWay");
+    const std::vector<std::string> bothWayUsers = users("userBidirectional");
+    auto anyCar = [](const std::vector<std::string>& list) {
+      return std::any_of(list.begin(), list.end(), [](const std::string& u) {
+        return u == "vehicle" || u == "car" || u == "truck" || u == "bus" || u == "motorcycle" ||
+               u == "priorityVehicle" || u == "taxi";
+      });
+    };
+    if (!oneWayUsers.empty() || !bothWayUsers.empty()) {
+      l.vehicleAccess = l.vehicleAccess && (anyCar(oneWayUsers) || anyCar(bothWayUsers));
+      l.oneWay = !anyCar(bothWayUsers);
+    }
     l.left = left->polyline;
     l.right = right->polyline;
     l.centre = centreline(l.left, l.right);

@@ -298,25 +298,39 @@ LaneletMap MapBuilder::build(bool inferRelations) {
       d.directed[i].rightNeighbour = findNeighbour(i, false);
     }
   } else {
-    auto index = [&](Id id) -> long {
-      const auto it = d.directedIndex.find(id);
-      return it == d.directedIndex.end() ? -1 : it->second[0];
+    auto index = [&](LaneletRef ref) -> long {
+      const auto it = d.directedIndex.find(ref.id);
+      return it == d.directedIndex.end() ? -1 : it->second[ref.inverted ? 1 : 0];
     };
-    for (const auto& [from, to] : successors_) {
+    auto link = [&](LaneletRef from, LaneletRef to) {
       const long a = index(from);
       const long b = index(to);
-      if (a < 0 || b < 0) continue;  // the loader reports unknown references
+      if (a < 0 || b < 0) return;  // the loader reports unknown references
       auto& succ = d.directed[static_cast<std::size_t>(a)].successors;
-      if (std::find(succ.begin(), succ.end(), LaneletRef{to, false}) != succ.end()) continue;
-      succ.push_back({to, false});
-      d.directed[static_cast<std::size_t>(b)].predecessors.push_back({from, false});
+      if (std::find(succ.begin(), succ.end(), to) != succ.end()) return;
+      succ.push_back(to);
+      d.directed[static_cast<std::size_t>(b)].predecessors.push_back(from);
+    };
+    for (const auto& [from, to] : successors_) {
+      link({from, false}, {to, false});
+      // Two lanelets both drivable both ways: driven back, the successor leads into us.
+      link({to, true}, {from, true});
     }
     for (const ExplicitNeighbour& n : neighbours_) {
-      const long a = index(n.from);
-      if (a < 0 || index(n.to) < 0) continue;
+      const long a = index({n.from, false});
+      if (a < 0 || index({n.to, false}) < 0) continue;
       DirectedLanelet& self = d.directed[static_cast<std::size_t>(a)];
       (n.side == Side::Left ? self.leftNeighbour : self.rightNeighbour) =
           Neighbour{{n.to, false}, n.sameDirection, n.laneChangeAllowed};
+      // Our other direction sees the neighbour on its other side, in the other direction
+      // relative to it (or the neighbour's own other direction, which then runs with it). A
+      // lane change there needs the markings, which only the loader knows: not allowed.
+      const long back = index({n.from, true});
+      if (back < 0) continue;
+      DirectedLanelet& inverted = d.directed[static_cast<std::size_t>(back)];
+      const LaneletRef target{n.to, n.sameDirection && index({n.to, true}) >= 0};
+      const bool same = n.sameDirection == target.inverted;
+      (n.side == Side::Left ? inverted.rightNeighbour : inverted.leftNeighbour) = Neighbour{target, same, false};
     }
   }
   return std::move(map_);

@@ -13,6 +13,7 @@
 #include "arbiter/geometry/commonroad.hpp"
 #include "arbiter/geometry/lanelet2.hpp"
 #include "arbiter/geometry/load.hpp"
+#include "arbiter/geometry/routing.hpp"
 #include "test_support.hpp"
 
 namespace arbiter::geometry {
@@ -298,6 +299,32 @@ TEST(geometry_CommonRoadDetails, SetBasedStatesTakeTheCentreAndKeepTheSet) {
   EXPECT_NEAR(q.length, 4.5 * std::cos(0.1) + 1.8 * std::sin(0.1) + 2.0, 1e-9);
   EXPECT_NEAR(q.width, 4.5 * std::sin(0.1) + 1.8 * std::cos(0.1) + 1.0, 1e-9);
   EXPECT_DOUBLE_EQ(toPredictedObject(s.obstacles[1], s.timeStep).length, 4.0);
+}
+
+TEST(geometry_CommonRoadDetails, RoadUsersMakeLaneletsOneWayOrBidirectional) {
+  // test/geometry/data/cr_users.xml: 1 -> 2 -> 3, with 2 and 3 two-way for cars.
+  const Scenario s = loadCommonRoad(corpus("cr_users.xml"));
+  const LaneletMap& map = s.map;
+  EXPECT_TRUE(map.laneletAt(1).oneWay);
+  EXPECT_FALSE(map.laneletAt(2).oneWay);
+  EXPECT_FALSE(map.laneletAt(3).oneWay);
+  EXPECT_TRUE(map.laneletAt(5).oneWay);
+  EXPECT_TRUE(map.laneletAt(5).vehicleAccess);
+  EXPECT_FALSE(map.laneletAt(4).vehicleAccess);  // bicycles only
+  EXPECT_EQ(map.directed({1, true}), nullptr);
+  ASSERT_NE(map.directed({2, true}), nullptr);
+  ASSERT_NE(map.directed({3, true}), nullptr);
+  // Driving back: 3 inverted leads into 2 inverted; 2 inverted leads nowhere (1 is one-way).
+  EXPECT_EQ(map.directedAt({3, true}).successors, (std::vector<LaneletRef>{LaneletRef{2, true}}));
+  EXPECT_TRUE(map.directedAt({2, true}).successors.empty());
+  EXPECT_EQ(map.directedAt({2, true}).predecessors, (std::vector<LaneletRef>{LaneletRef{3, true}}));
+  EXPECT_EQ(map.directedAt({2, false}).successors, (std::vector<LaneletRef>{LaneletRef{3, false}}));
+  // The inverted direction runs along the bounds backwards.
+  EXPECT_NEAR(map.directedAt({3, true}).centre.front().x, 150.0, 1e-9);
+  const RoutingGraph graph(map);
+  EXPECT_TRUE(graph.route({3, true}, {2, true}));
+  EXPECT_FALSE(graph.route({3, true}, {1, false}));
+  EXPECT_TRUE(graph.route({1, false}, {3, false}));
 }
 
 // --- Broken files -----------------------------------------------------------------------------
