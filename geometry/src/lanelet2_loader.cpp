@@ -414,7 +414,66 @@ MapLoadResult buildLanelet2Map(const osm::File& file, const Projector& projector
                                const LoadOptions& options, std::vector<LoadIssue> issues) {
   LaneletMap map = Lanelet2Builder(file, projector, options, issues).build();
   if (options.strict && hasErrors(issues)) throw MapLoadError(std::move(issues));
-  return {std::move(map), std::move(issues)};
+  return {std::move(map), std::move(issues), projector.info()};
+}
+
+std::optional<GeoPoint> suggestedOrigin(const osm::File& file) {
+  if (file.nodes.empty()) return std::nullopt;
+  GeoPoint corner{90.0, 180.0};
+  for (const auto& [id, node] : file.nodes) {
+    corner.lat = std::min(corner.lat, node.lat);
+    corner.lon = std::min(corner.lon, node.lon);
+  }
+  return GeoPoint{std::floor(corner.lat * 10.0) / 10.0, std::floor(corner.lon * 10.0) / 10.0};
+}
+
+namespace {
+/// UTM in the origin's zone fits a map if every node projects and none lies more than 4 degrees
+/// from the zone's central meridian (UTM's scale error stays below 0.25 % there).
+bool utmFits(const osm::File& file, const UtmProjector& utm) {
+  for (const auto& [id, node] : file.nodes) {
+    if (std::abs(node.lat) > 84.0) return false;
+    const double offset = std::remainder(node.lon - utm.centralMeridian(), 360.0);
+    if (std::abs(offset) > 4.0) return false;
+    try {
+      (void)utm.forward({node.lat, node.lon});
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+  return true;
+}
+}  // namespace
+
+MapLoadResult buildLanelet2Map(const osm::File& file, const LoadOptions& options,
+                               std::vector<LoadIssue> issues) {
+  const GeoPoint origin = options.origin.value_or(suggestedOrigin(file).value_or(GeoPoint{}));
+  ProjectionKind kind = options.projection;
+  std::optional<UtmProjector> utm;
+  if (kind != ProjectionKind::TransverseMercator && std::abs(origin.lat) <= 84.0) utm.emplace(origin);
+  if (kind == ProjectionKind::Auto) {
+    kind = utm && utmFits(file, *utm) ? ProjectionKind::Utm : ProjectionKind::TransverseMercator;
+  }
+  if (kind == ProjectionKind::Utm) {
+    if (!utm) {
+      issues.push_back({LoadIssue::Severity::Error, file.path, "", std::nullopt,
+                        "UTM cannot project around lat " + std::to_string(origin.lat) +
+                            " (outside the UTM band, |lat| <= 84)",
+                        std::nullopt});
+      throw MapLoadError(std::move(issues));
+    }
+    return buildLanelet2Map(file, *utm, options, std::move(issues));
+  }
+  return buildLanelet2Map(file, LocalProjector(origin), options, std::move(issues));
+}
+
+MapLoadResult loadLanelet2(const std::filesystem::path& path, const LoadOptions& options) {
+  std::vector<LoadIssue> issues;
+  const osm::File file = osm::parse(path, issues);
+  if (hasErrors(issues) && file.nodes.empty() && file.ways.empty() && file.relations.empty()) {
+    throw MapLoadError(std::move(issues));
+  }
+  return buildLanelet2Map(file, options, std::move(issues));
 }
 
 MapLoadResult loadLanelet2(const std::filesystem::path& path, const Projector& projector,

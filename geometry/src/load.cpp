@@ -44,6 +44,22 @@ LoadedMap loadMap(const std::filesystem::path& path, const Projector& projector,
     MapLoadResult result = loadLanelet2(path, projector, options);
     loaded.lanelet2 = std::move(result.map);
     loaded.issues = std::move(result.issues);
+    loaded.projection = result.projection;
+  }
+  return loaded;
+}
+
+LoadedMap loadMap(const std::filesystem::path& path, const LoadOptions& options) {
+  LoadedMap loaded;
+  loaded.format = detectFormat(path);
+  if (loaded.format == MapFormat::CommonRoad) {
+    loaded.scenario = loadCommonRoad(path, options);
+    loaded.issues = loaded.scenario->issues;
+  } else {
+    MapLoadResult result = loadLanelet2(path, options);
+    loaded.lanelet2 = std::move(result.map);
+    loaded.issues = std::move(result.issues);
+    loaded.projection = result.projection;
   }
   return loaded;
 }

@@ -7,7 +7,9 @@
 #include <cctype>
 #include <cmath>
 #include <fstream>
+#include <cstdio>
 #include <iterator>
+#include <numbers>
 
 #include "arbiter/geometry/collision.hpp"
 #include "arbiter/geometry/commonroad.hpp"
@@ -325,6 +327,149 @@ TEST(geometry_CommonRoadDetails, RoadUsersMakeLaneletsOneWayOrBidirectional) {
   EXPECT_TRUE(graph.route({3, true}, {2, true}));
   EXPECT_FALSE(graph.route({3, true}, {1, false}));
   EXPECT_TRUE(graph.route({1, false}, {3, false}));
+}
+
+// --- Projection -------------------------------------------------------------------------------
+
+/// An OSM map of straight one-way lanelets 50 m long in a grid of `roads` east-west and as many
+/// north-south roads of `segments` lanelets each, centred on (lat0, lon0): the roads around
+/// lat 0, lon 0 cross the equator and the prime meridian. Node ids count up from 1.
+std::string gridMap(double lat0, double lon0, int roads, int segments) {
+  // Metres per degree at lat0 on WGS84: meridional and prime-vertical radii of curvature.
+  const double phi = lat0 * std::numbers::pi / 180.0;
+  const double a = 6378137.0;
+  const double e2 = 0.00669437999014;
+  const double w = 1.0 - e2 * std::sin(phi) * std::sin(phi);
+  const double perLat = a * (1.0 - e2) / std::pow(w, 1.5) * std::numbers::pi / 180.0;
+  const double perLon = a / std::sqrt(w) * std::cos(phi) * std::numbers::pi / 180.0;
+  std::string nodes;
+  std::string ways;
+  std::string relations;
+  Id next = 1;
+  auto node = [&](double x, double y) {
+    const Id id = next++;
+    char buffer[160];
+    std::snprintf(buffer, sizeof buffer, "  <node id='%lld' lat='%.9f' lon='%.9f'/>\n",
+                  static_cast<long long>(id), lat0 + y / perLat, lon0 + x / perLon);
+    nodes += buffer;
+    return id;
+  };
+  auto way = [&](const std::vector<Id>& ids, const char* subtype) {
+    const Id id = next++;
+    ways += "  <way id='" + std::to_string(id) + "'>";
+    for (Id n : ids) ways += "<nd ref='" + std::to_string(n) + "'/>";
+    ways += std::string("<tag k='type' v='line_thin'/><tag k='subtype' v='") + subtype + "'/></way>\n";
+    return id;
+  };
+  const double half = 0.5 * segments * 50.0;
+  for (const bool eastWest : {true, false}) {
+    for (int r = 0; r < roads; ++r) {
+      const double offset = (r - 0.5 * (roads - 1)) * 30.0;
+      std::vector<Id> left;
+      std::vector<Id> right;
+      for (int k = 0; k <= segments; ++k) {
+        const double along = -half + 50.0 * k;
+        left.push_back(eastWest ? node(along, offset + 3.5) : node(offset - 3.5, along));
+        right.push_back(eastWest ? node(along, offset) : node(offset, along));
+      }
+      for (int k = 0; k < segments; ++k) {
+        const Id l = way({left[k], left[k + 1]}, "solid");
+        const Id rr = way({right[k], right[k + 1]}, "solid");
+        relations += "  <relation id='" + std::to_string(next++) + "'><member type='way' ref='" + std::to_string(l) +
+                     "' role='left'/><member type='way' ref='" + std::to_string(rr) +
+                     "' role='right'/><tag k='type' v='lanelet'/><tag k='subtype' v='road'/>"
+                     "<tag k='location' v='urban'/></relation>\n";
+      }
+    }
+  }
+  return "<?xml version='1.0' encoding='UTF-8'?>\n<osm version='0.6'>\n" + nodes + ways + relations + "</osm>\n";
+}
+
+std::filesystem::path writeTemp(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(geometry_Projection, MapAroundLatZeroLonZeroLoadsAroundItsOwnOrigin) {
+  const auto path = writeTemp("arbiter_equator.osm", gridMap(0.0, 0.0, 20, 10));
+  // Projected around Karlsruhe's origin, as before, every node fails (zone 32 does not reach).
+  try {
+    (void)loadLanelet2(path, UtmProjector(kLanelet2ExampleOrigin));
+    FAIL() << "projected around Karlsruhe";
+  } catch (const MapLoadError& e) {
+    EXPECT_GT(e.issues().size(), 800u);
+  }
+  // By default the origin comes from the map: its south-west corner, rounded down to 0.1°.
+  const MapLoadResult r = loadLanelet2(path, LoadOptions{});
+  EXPECT_FALSE(hasErrors(r.issues));
+  EXPECT_EQ(r.map.lanelets().size(), 400u);
+  EXPECT_DOUBLE_EQ(r.projection->origin.lat, -0.1);
+  EXPECT_DOUBLE_EQ(r.projection->origin.lon, -0.1);
+  EXPECT_EQ(r.projection->kind, ProjectionKind::Utm);
+  EXPECT_EQ(r.projection->utmZone, 30);
+  // Every lanelet is 50 m long within UTM's scale error there (about 0.1 %), across the
+  // equator and the prime meridian alike, and consecutive lanelets connect.
+  for (const Lanelet& l : r.map.lanelets()) EXPECT_NEAR(l.centre.length(), 50.0, 0.075) << l.id;
+  std::size_t connected = 0;
+  for (const DirectedLanelet& d : r.map.directedLanelets()) connected += d.successors.size();
+  EXPECT_EQ(connected, 40u * 9u);
+  // --origin and a transverse Mercator around it: true lengths.
+  LoadOptions tm;
+  tm.origin = GeoPoint{0.0, 0.0};
+  tm.projection = ProjectionKind::TransverseMercator;
+  const MapLoadResult t = loadLanelet2(path, tm);
+  EXPECT_FALSE(hasErrors(t.issues));
+  EXPECT_EQ(t.projection->kind, ProjectionKind::TransverseMercator);
+  for (const Lanelet& l : t.map.lanelets()) EXPECT_NEAR(l.centre.length(), 50.0, 0.005) << l.id;
+  const BoundingBox box = t.map.bounds();
+  // Centred on the origin but for the grid's own offset: its north-south roads reach 3.5 m
+  // further west, its east-west roads 3.5 m further north.
+  EXPECT_NEAR(0.5 * (box.min.x + box.max.x), -1.75, 0.01);
+  EXPECT_NEAR(0.5 * (box.min.y + box.max.y), 1.75, 0.01);
+  std::filesystem::remove(path);
+}
+
+TEST(geometry_Projection, PolarMapFallsBackToTransverseMercator) {
+  const auto path = writeTemp("arbiter_polar.osm", gridMap(85.5, 20.0, 2, 4));
+  const MapLoadResult r = loadLanelet2(path, LoadOptions{});
+  EXPECT_FALSE(hasErrors(r.issues));
+  EXPECT_EQ(r.projection->kind, ProjectionKind::TransverseMercator);  // outside UTM's band
+  for (const Lanelet& l : r.map.lanelets()) EXPECT_NEAR(l.centre.length(), 50.0, 0.05) << l.id;
+  LoadOptions utm;
+  utm.projection = ProjectionKind::Utm;
+  EXPECT_THROW((void)loadLanelet2(path, utm), MapLoadError);
+  std::filesystem::remove(path);
+}
+
+TEST(geometry_Projection, ExampleMapKeepsLanelet2sCoordinates) {
+  const auto path = sharedData("lanelet2/mapping_example.osm");
+  ARBITER_REQUIRE_DATA(path);
+  const MapLoadResult automatic = loadLanelet2(path, LoadOptions{});
+  EXPECT_DOUBLE_EQ(automatic.projection->origin.lat, 49.0);
+  EXPECT_DOUBLE_EQ(automatic.projection->origin.lon, 8.4);
+  EXPECT_EQ(automatic.projection->kind, ProjectionKind::Utm);
+  EXPECT_EQ(automatic.projection->utmZone, 32);
+  EXPECT_TRUE(automatic.projection->north);
+  const LaneletMap lanelet2 = loadLanelet2(path, UtmProjector(kLanelet2ExampleOrigin)).map;
+  ASSERT_EQ(automatic.map.points().size(), lanelet2.points().size());
+  for (std::size_t i = 0; i < lanelet2.points().size(); ++i) {
+    EXPECT_EQ(automatic.map.points()[i].position, lanelet2.points()[i].position);
+  }
+}
+
+TEST(geometry_Projection, LocalProjectorRoundTripsAndKeepsScale) {
+  const LocalProjector p({48.7, 11.4});
+  EXPECT_NEAR(p.forward({48.7, 11.4}).x, 0.0, 1e-9);
+  EXPECT_NEAR(p.forward({48.7, 11.4}).y, 0.0, 1e-9);
+  for (const GeoPoint g : {GeoPoint{48.9, 11.1}, GeoPoint{48.1, 12.3}, GeoPoint{49.5, 10.0}}) {
+    const GeoPoint back = p.reverse(p.forward(g));
+    EXPECT_NEAR(back.lat, g.lat, 1e-9);
+    EXPECT_NEAR(back.lon, g.lon, 1e-9);
+  }
+  // One second of latitude along the origin's meridian is 30.9 m there (scale 1 on it).
+  EXPECT_NEAR(p.forward({48.7 + 1.0 / 3600.0, 11.4}).y, 30.89, 0.01);
+  EXPECT_THROW(LocalProjector({91.0, 0.0}), std::invalid_argument);
 }
 
 // --- Broken files -----------------------------------------------------------------------------

@@ -2,8 +2,10 @@
 //   arbiter map info FILE                 JSON counts, bounding box
 //   arbiter map route FILE --from X,Y[,YAW] --to X,Y
 //   arbiter map svg FILE -o OUT.svg [--from X,Y[,YAW] --to X,Y] [--corridors] [--width PX]
-// Lanelet2 files are projected with a UTM projector (--origin LAT,LON, default 49,8.4 as in
-// Lanelet2's examples). A bad file or argument exits 2 with the loader's message.
+// Lanelet2 files are projected around an origin taken from the map itself (or --origin
+// LAT,LON), in the origin's UTM zone where that fits the map, else with a transverse Mercator
+// around the origin (--projection utm|tm forces one). A bad file or argument exits 2 with the
+// loader's message.
 
 #if defined(ARBITER_HAVE_GEOMETRY)
 
@@ -35,21 +37,25 @@ using arbiter::tools::kExitCheckFailed;
 using arbiter::tools::kExitOk;
 
 constexpr const char* kUsage =
-    "usage: arbiter map info FILE [--origin LAT,LON]\n"
-    "       arbiter map rules FILE [--lanelet ID] [--origin LAT,LON]\n"
-    "       arbiter map route FILE [--from X,Y[,YAW] --to X,Y] [--origin LAT,LON]\n"
+    "usage: arbiter map info FILE\n"
+    "       arbiter map rules FILE [--lanelet ID]\n"
+    "       arbiter map route FILE [--from X,Y[,YAW] --to X,Y]\n"
     "       arbiter map svg FILE -o OUT.svg [--from X,Y[,YAW] --to X,Y] [--corridors] [--rules]\n"
     "                       [--view MINX,MINY,MAXX,MAXY] [--whole-map] [--width PIXELS]\n"
-    "                       [--origin LAT,LON]\n\n"
+    "every command also takes [--origin LAT,LON] [--projection auto|utm|tm]\n\n"
     "FILE is a Lanelet2 OSM map or a CommonRoad 2018b/2020a scenario. Coordinates are metres in\n"
-    "the map frame (Lanelet2: UTM around --origin, default 49,8.4); YAW in radians.\n"
+    "the map frame; YAW in radians. Lanelet2 files are projected around --origin, by default the\n"
+    "south-west corner of the map's nodes rounded down to 0.1 degrees (49,8.4 for Lanelet2's\n"
+    "example map), in that origin's UTM zone where the map fits it (auto, utm), else (or with tm)\n"
+    "with a transverse Mercator around the origin.\n"
     "info prints counts as JSON; rules prints the traffic rules (lights, intersections, and per\n"
-    "directed lanelet its stop lines, conflicts with priority and crosswalks) as JSON; route prints the shortest route (lanelet ids, length, lane\n"
-    "changes) as JSON (for a CommonRoad scenario without --from/--to: from the first planning\n"
-    "problem's initial state to its goal); svg draws lanelets, areas, and the route with its corridors (follow-lane,\n"
-    "and lane-change ones where allowed) when --from/--to are given; the drawing then shows the\n"
-    "route's surroundings unless --whole-map; --rules adds conflicts, stop lines, crosswalks and\n"
-    "lights; --view draws only that box.\n";
+    "directed lanelet its stop lines, conflicts with priority and crosswalks) as JSON; route\n"
+    "prints the shortest route (lanelet ids, length, lane changes) as JSON (for a CommonRoad\n"
+    "scenario without --from/--to: from the first planning problem's initial state to its goal);\n"
+    "svg draws lanelets, areas, and the route with its corridors (follow-lane, and lane-change\n"
+    "ones where allowed) when --from/--to are given; the drawing then shows the route's\n"
+    "surroundings unless --whole-map; --rules adds conflicts, stop lines, crosswalks and lights;\n"
+    "--view draws only that box.\n";
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -76,7 +82,8 @@ struct Options {
   std::string command;
   std::string file;
   std::optional<std::string> output;
-  geo::GeoPoint origin = geo::kLanelet2ExampleOrigin;
+  std::optional<geo::GeoPoint> origin;
+  geo::ProjectionKind projection = geo::ProjectionKind::Auto;
   std::optional<geo::Point2> from;
   std::optional<double> yaw;
   std::optional<geo::Point2> to;
@@ -99,8 +106,16 @@ Options parse(arbiter::tools::Args args) {
     };
     if (a == "--origin") {
       const auto v = numbers(value(), a);
-      if (v.size() != 2) throw UsageError("--origin needs LAT,LON");
-      o.origin = {v[0], v[1]};
+      if (v.size() != 2 || std::abs(v[0]) > 90.0 || std::abs(v[1]) > 180.0) {
+        throw UsageError("--origin needs LAT,LON in degrees");
+      }
+      o.origin = geo::GeoPoint{v[0], v[1]};
+    } else if (a == "--projection") {
+      const std::string_view v = value();
+      if (v == "auto") o.projection = geo::ProjectionKind::Auto;
+      else if (v == "utm") o.projection = geo::ProjectionKind::Utm;
+      else if (v == "tm") o.projection = geo::ProjectionKind::TransverseMercator;
+      else throw UsageError("--projection needs auto, utm or tm");
     } else if (a == "--from") {
       const auto v = numbers(value(), a);
       if (v.size() != 2 && v.size() != 3) throw UsageError("--from needs X,Y or X,Y,YAW");
@@ -175,6 +190,12 @@ nlohmann::ordered_json info(const geo::LoadedMap& loaded) {
   auto round = [](double v) { return std::round(v * 100.0) / 100.0; };
   j["bounding_box_m"] = {{"min_x", round(s.bounds.min.x)}, {"min_y", round(s.bounds.min.y)},
                          {"max_x", round(s.bounds.max.x)}, {"max_y", round(s.bounds.max.y)}};
+  if (loaded.projection) {
+    const geo::ProjectionInfo& p = *loaded.projection;
+    j["projection"] = {{"kind", p.kind == geo::ProjectionKind::Utm ? "utm" : "transverse_mercator"},
+                       {"origin", {p.origin.lat, p.origin.lon}}};
+    if (p.kind == geo::ProjectionKind::Utm) j["projection"]["zone"] = std::to_string(p.utmZone) + (p.north ? "N" : "S");
+  }
   j["warnings"] = loaded.issues.size();
   return j;
 }
@@ -337,8 +358,10 @@ int runMap(arbiter::tools::Args args) {
   }
   std::optional<geo::LoadedMap> loaded;
   try {
-    const geo::UtmProjector projector(o.origin);
-    loaded = geo::loadMap(o.file, projector);
+    geo::LoadOptions options;
+    options.origin = o.origin;
+    options.projection = o.projection;
+    loaded = geo::loadMap(o.file, options);
   } catch (const geo::MapLoadError& e) {
     std::cerr << "arbiter map: " << e.what() << '\n';
     if (e.issues().size() > 1) {

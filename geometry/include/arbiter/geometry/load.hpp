@@ -25,12 +25,15 @@ struct LoadedMap {
   std::optional<Scenario> scenario;
   std::optional<LaneletMap> lanelet2;
   std::vector<LoadIssue> issues;
+  std::optional<ProjectionInfo> projection;  ///< Lanelet2: how it was projected
   const LaneletMap& map() const { return scenario ? scenario->map : *lanelet2; }
 };
 
 /// Loads either format; Lanelet2 files are projected with projector.
 LoadedMap loadMap(const std::filesystem::path& path, const Projector& projector,
                   const LoadOptions& options = {});
+/// Loads either format; Lanelet2 files are projected as options.origin and .projection say.
+LoadedMap loadMap(const std::filesystem::path& path, const LoadOptions& options);
 
 struct MapSummary {
   std::string format;
