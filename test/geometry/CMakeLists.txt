@@ -18,3 +18,6 @@ add_test(NAME geometry_cli_map_rules
   COMMAND sh -c "$<TARGET_FILE:arbiter> map rules ${CMAKE_CURRENT_SOURCE_DIR}/data/cr_crossing.xml --lanelet 12 | tee /dev/stderr | grep -q '\"basis\": \"signs\"'")
 add_test(NAME geometry_cli_map_rules_unknown_lanelet
   COMMAND sh -c "out=$($<TARGET_FILE:arbiter> map rules ${CMAKE_CURRENT_SOURCE_DIR}/data/cr_crossing.xml --lanelet 99 2>&1); code=$?; echo \"$out\"; [ $code -eq 2 ] && echo \"$out\" | grep -q 'no lanelet 99'")
+# An error flood is printed as the first 20 errors of each kind and a count.
+add_test(NAME geometry_cli_map_error_flood
+  COMMAND sh -c "out=$($<TARGET_FILE:arbiter> map info ${CMAKE_CURRENT_SOURCE_DIR}/data/broken/flood.osm 2>&1); code=$?; echo \"$out\"; [ $code -eq 2 ] && [ $(echo \"$out\" | grep -c '^  .*error: way [0-9]*: refers to missing node') -eq 20 ] && echo \"$out\" | grep -q '... and 10 more errors like: way #: refers to missing node #'")

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <iterator>
 #include <numbers>
+#include <sstream>
 
 #include "arbiter/geometry/collision.hpp"
 #include "arbiter/geometry/commonroad.hpp"
@@ -596,6 +597,38 @@ TEST(geometry_BrokenFileDetails, DamagedExampleMapsAlwaysFailLoudly) {
           << e.what();
     }
   }
+}
+
+TEST(geometry_BrokenFileDetails, FloodsCollapseToTheFirstTwentyOfEachKind) {
+  const auto path = writeTemp("arbiter_flood.osm", gridMap(0.0, 0.0, 20, 10));
+  try {
+    (void)loadLanelet2(path, UtmProjector(kLanelet2ExampleOrigin));
+    FAIL();
+  } catch (const MapLoadError& e) {
+    const IssueSummary summary = summarizeIssues(e.issues(), 20);
+    // 880 nodes cannot be projected, 800 ways miss them, 400 lanelets miss their bounds (left
+    // and right are two kinds).
+    ASSERT_EQ(summary.kinds.size(), 4u);
+    EXPECT_EQ(summary.kinds[0].count, 880u);
+    EXPECT_EQ(summary.kinds[0].element, "node");
+    EXPECT_EQ(summary.kinds[1].count, 800u);
+    EXPECT_EQ(summary.kinds[2].count, 400u);
+    EXPECT_EQ(summary.kinds[3].count, 400u);
+    std::size_t shown = 0;
+    for (const auto& kind : summary.kinds) {
+      EXPECT_EQ(kind.shown.size(), 20u);
+      shown += kind.shown.size();
+      for (const LoadIssue& issue : kind.shown) EXPECT_EQ(issueKind(issue), kind.kind);
+    }
+    EXPECT_EQ(shown, 80u);
+    EXPECT_EQ(summary.kinds[0].shown.front().id, e.issues().front().id);  // file order kept
+    std::ostringstream text;
+    writeIssues(text, e.issues(), 20);
+    const std::string out = text.str();
+    EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 84);  // 80 issues and 4 summary lines
+    EXPECT_NE(out.find("... and 860 more errors like: node #: cannot be projected"), std::string::npos) << out;
+  }
+  std::filesystem::remove(path);
 }
 
 TEST(geometry_BrokenFileDetails, SyntaxErrorsNameTheLine) {

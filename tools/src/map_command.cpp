@@ -364,9 +364,7 @@ int runMap(arbiter::tools::Args args) {
     loaded = geo::loadMap(o.file, options);
   } catch (const geo::MapLoadError& e) {
     std::cerr << "arbiter map: " << e.what() << '\n';
-    if (e.issues().size() > 1) {
-      for (const auto& issue : e.issues()) std::cerr << "  " << issue.describe() << '\n';
-    }
+    if (e.issues().size() > 1) geo::writeIssues(std::cerr, e.issues(), 20);
     return kExitBadInput;
   } catch (const std::invalid_argument& e) {
     std::cerr << "arbiter map: " << e.what() << '\n';

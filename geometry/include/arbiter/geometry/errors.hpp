@@ -4,7 +4,9 @@
 // error turns into one MapLoadError that lists them all, so a malformed file is never returned
 // half-loaded.
 
+#include <cstddef>
 #include <optional>
+#include <ostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -37,5 +39,27 @@ class MapLoadError : public std::runtime_error {
 };
 
 bool hasErrors(const std::vector<LoadIssue>& issues);
+
+/// The kind of an issue: its element and message with every number replaced by '#', after
+/// "error: " or "warning: " ("error: way #: refers to missing node #"). Floods of one mistake
+/// (a whole map that cannot be projected) are one kind.
+std::string issueKind(const LoadIssue& issue);
+
+struct IssueSummary {
+  struct Kind {
+    std::string kind;
+    LoadIssue::Severity severity = LoadIssue::Severity::Error;
+    std::string element;
+    std::size_t count = 0;          ///< issues of this kind
+    std::vector<LoadIssue> shown;   ///< the first perKind of them, in file order
+  };
+  std::vector<Kind> kinds;  ///< in order of first appearance
+};
+IssueSummary summarizeIssues(const std::vector<LoadIssue>& issues, std::size_t perKind = 20);
+
+/// Writes the issues one per line ("  file:line: error: element id: message"), at most the first
+/// perKind of each kind, in file order, then for every kind with more a line "  ... and N more
+/// errors like: KIND".
+void writeIssues(std::ostream& out, const std::vector<LoadIssue>& issues, std::size_t perKind = 20);
 
 }  // namespace arbiter::geometry
