@@ -37,6 +37,15 @@ std::string summarize(const std::vector<LoadIssue>& issues) {
 MapLoadError::MapLoadError(std::vector<LoadIssue> issues)
     : std::runtime_error(summarize(issues)), issues_(std::move(issues)) {}
 
+std::vector<LoadIssue> asLeftOutWarnings(std::vector<LoadIssue> issues) {
+  for (LoadIssue& issue : issues) {
+    if (issue.severity != LoadIssue::Severity::Error) continue;
+    issue.severity = LoadIssue::Severity::Warning;
+    issue.message += " (left out)";
+  }
+  return issues;
+}
+
 std::string issueKind(const LoadIssue& issue) {
   std::string text = issue.severity == LoadIssue::Severity::Error ? "error: " : "warning: ";
   if (!issue.element.empty()) text += issue.element + (issue.id ? " #" : "") + ": ";

@@ -42,7 +42,7 @@ constexpr const char* kUsage =
     "       arbiter map route FILE [--from X,Y[,YAW] --to X,Y]\n"
     "       arbiter map svg FILE -o OUT.svg [--from X,Y[,YAW] --to X,Y] [--corridors] [--rules]\n"
     "                       [--view MINX,MINY,MAXX,MAXY] [--whole-map] [--width PIXELS]\n"
-    "every command also takes [--origin LAT,LON] [--projection auto|utm|tm]\n\n"
+    "every command also takes [--origin LAT,LON] [--projection auto|utm|tm] [--lenient]\n\n"
     "FILE is a Lanelet2 OSM map or a CommonRoad 2018b/2020a scenario. Coordinates are metres in\n"
     "the map frame; YAW in radians. Lanelet2 files are projected around --origin, by default the\n"
     "south-west corner of the map's nodes rounded down to 0.1 degrees (49,8.4 for Lanelet2's\n"
@@ -55,7 +55,8 @@ constexpr const char* kUsage =
     "svg draws lanelets, areas, and the route with its corridors (follow-lane, and lane-change\n"
     "ones where allowed) when --from/--to are given; the drawing then shows the route's\n"
     "surroundings unless --whole-map; --rules adds conflicts, stop lines, crosswalks and lights;\n"
-    "--view draws only that box.\n";
+    "--view draws only that box. A file with errors is refused (exit 2) unless --lenient: then\n"
+    "what can be used is loaded and every element left out is named in a warning.\n";
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -89,6 +90,7 @@ struct Options {
   std::optional<geo::Point2> to;
   std::optional<geo::Id> lanelet;
   bool corridors = false;
+  bool lenient = false;
   bool drawRules = false;
   std::optional<geo::BoundingBox> view;
   bool wholeMap = false;
@@ -139,6 +141,8 @@ Options parse(arbiter::tools::Args args) {
       o.lanelet = id;
     } else if (a == "--corridors") {
       o.corridors = true;
+    } else if (a == "--lenient") {
+      o.lenient = true;
     } else if (a == "--rules") {
       o.drawRules = true;
     } else if (a == "--view") {
@@ -361,6 +365,7 @@ int runMap(arbiter::tools::Args args) {
     geo::LoadOptions options;
     options.origin = o.origin;
     options.projection = o.projection;
+    options.strict = !o.lenient;
     loaded = geo::loadMap(o.file, options);
   } catch (const geo::MapLoadError& e) {
     std::cerr << "arbiter map: " << e.what() << '\n';
@@ -371,9 +376,22 @@ int runMap(arbiter::tools::Args args) {
     return kExitBadInput;
   }
   const geo::LaneletMap& map = loaded->map();
+  std::size_t leftOut = 0;
+  if (o.lenient) {
+    // What could not be used is named, never dropped silently.
+    for (const auto& issue : loaded->issues) leftOut += issue.severity == geo::LoadIssue::Severity::Error ? 1 : 0;
+    loaded->issues = geo::asLeftOutWarnings(std::move(loaded->issues));
+  }
+  if (!loaded->issues.empty()) {
+    std::cerr << "arbiter map: " << o.file << ": " << loaded->issues.size() << " warning(s)"
+              << (leftOut > 0 ? ", " + std::to_string(leftOut) + " element(s) left out" : "") << '\n';
+    geo::writeIssues(std::cerr, loaded->issues, 20);
+  }
 
   if (o.command == "info") {
-    std::cout << info(*loaded).dump(2) << '\n';
+    nlohmann::ordered_json j = info(*loaded);
+    if (o.lenient) j["left_out"] = leftOut;
+    std::cout << j.dump(2) << '\n';
     return kExitOk;
   }
   if (o.command == "rules") {

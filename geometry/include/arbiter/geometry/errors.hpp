@@ -40,6 +40,10 @@ class MapLoadError : public std::runtime_error {
 
 bool hasErrors(const std::vector<LoadIssue>& issues);
 
+/// For lenient loading (LoadOptions::strict = false): the skipped errors become warnings that
+/// say the element was left out ("way 10: refers to missing node 99 (left out)").
+std::vector<LoadIssue> asLeftOutWarnings(std::vector<LoadIssue> issues);
+
 /// The kind of an issue: its element and message with every number replaced by '#', after
 /// "error: " or "warning: " ("error: way #: refers to missing node #"). Floods of one mistake
 /// (a whole map that cannot be projected) are one kind.
