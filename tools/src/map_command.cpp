@@ -2,8 +2,10 @@
 //   arbiter map info FILE                 JSON counts, bounding box
 //   arbiter map route FILE --from X,Y[,YAW] --to X,Y
 //   arbiter map svg FILE -o OUT.svg [--from X,Y[,YAW] --to X,Y] [--corridors] [--width PX]
-// Lanelet2 files are projected with a UTM projector (--origin LAT,LON, default 49,8.4 as in
-// Lanelet2's examples). A bad file or argument exits 2 with the loader's message.
+// Lanelet2 files are projected around an origin taken from the map itself (or --origin
+// LAT,LON), in the origin's UTM zone where that fits the map, else with a transverse Mercator
+// around the origin (--projection utm|tm forces one). A bad file or argument exits 2 with the
+// loader's message.
 
 #if defined(ARBITER_HAVE_GEOMETRY)
 
@@ -35,21 +37,26 @@ using arbiter::tools::kExitCheckFailed;
 using arbiter::tools::kExitOk;
 
 constexpr const char* kUsage =
-    "usage: arbiter map info FILE [--origin LAT,LON]\n"
-    "       arbiter map rules FILE [--lanelet ID] [--origin LAT,LON]\n"
-    "       arbiter map route FILE [--from X,Y[,YAW] --to X,Y] [--origin LAT,LON]\n"
+    "usage: arbiter map info FILE\n"
+    "       arbiter map rules FILE [--lanelet ID]\n"
+    "       arbiter map route FILE [--from X,Y[,YAW] --to X,Y]\n"
     "       arbiter map svg FILE -o OUT.svg [--from X,Y[,YAW] --to X,Y] [--corridors] [--rules]\n"
     "                       [--view MINX,MINY,MAXX,MAXY] [--whole-map] [--width PIXELS]\n"
-    "                       [--origin LAT,LON]\n\n"
+    "every command also takes [--origin LAT,LON] [--projection auto|utm|tm] [--lenient]\n\n"
     "FILE is a Lanelet2 OSM map or a CommonRoad 2018b/2020a scenario. Coordinates are metres in\n"
-    "the map frame (Lanelet2: UTM around --origin, default 49,8.4); YAW in radians.\n"
+    "the map frame; YAW in radians. Lanelet2 files are projected around --origin, by default the\n"
+    "south-west corner of the map's nodes rounded down to 0.1 degrees (49,8.4 for Lanelet2's\n"
+    "example map), in that origin's UTM zone where the map fits it (auto, utm), else (or with tm)\n"
+    "with a transverse Mercator around the origin.\n"
     "info prints counts as JSON; rules prints the traffic rules (lights, intersections, and per\n"
-    "directed lanelet its stop lines, conflicts with priority and crosswalks) as JSON; route prints the shortest route (lanelet ids, length, lane\n"
-    "changes) as JSON (for a CommonRoad scenario without --from/--to: from the first planning\n"
-    "problem's initial state to its goal); svg draws lanelets, areas, and the route with its corridors (follow-lane,\n"
-    "and lane-change ones where allowed) when --from/--to are given; the drawing then shows the\n"
-    "route's surroundings unless --whole-map; --rules adds conflicts, stop lines, crosswalks and\n"
-    "lights; --view draws only that box.\n";
+    "directed lanelet its stop lines, conflicts with priority and crosswalks) as JSON; route\n"
+    "prints the shortest route (lanelet ids, length, lane changes) as JSON (for a CommonRoad\n"
+    "scenario without --from/--to: from the first planning problem's initial state to its goal);\n"
+    "svg draws lanelets, areas, and the route with its corridors (follow-lane, and lane-change\n"
+    "ones where allowed) when --from/--to are given; the drawing then shows the route's\n"
+    "surroundings unless --whole-map; --rules adds conflicts, stop lines, crosswalks and lights;\n"
+    "--view draws only that box. A file with errors is refused (exit 2) unless --lenient: then\n"
+    "what can be used is loaded and every element left out is named in a warning.\n";
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -76,12 +83,14 @@ struct Options {
   std::string command;
   std::string file;
   std::optional<std::string> output;
-  geo::GeoPoint origin = geo::kLanelet2ExampleOrigin;
+  std::optional<geo::GeoPoint> origin;
+  geo::ProjectionKind projection = geo::ProjectionKind::Auto;
   std::optional<geo::Point2> from;
   std::optional<double> yaw;
   std::optional<geo::Point2> to;
   std::optional<geo::Id> lanelet;
   bool corridors = false;
+  bool lenient = false;
   bool drawRules = false;
   std::optional<geo::BoundingBox> view;
   bool wholeMap = false;
@@ -99,8 +108,16 @@ Options parse(arbiter::tools::Args args) {
     };
     if (a == "--origin") {
       const auto v = numbers(value(), a);
-      if (v.size() != 2) throw UsageError("--origin needs LAT,LON");
-      o.origin = {v[0], v[1]};
+      if (v.size() != 2 || std::abs(v[0]) > 90.0 || std::abs(v[1]) > 180.0) {
+        throw UsageError("--origin needs LAT,LON in degrees");
+      }
+      o.origin = geo::GeoPoint{v[0], v[1]};
+    } else if (a == "--projection") {
+      const std::string_view v = value();
+      if (v == "auto") o.projection = geo::ProjectionKind::Auto;
+      else if (v == "utm") o.projection = geo::ProjectionKind::Utm;
+      else if (v == "tm") o.projection = geo::ProjectionKind::TransverseMercator;
+      else throw UsageError("--projection needs auto, utm or tm");
     } else if (a == "--from") {
       const auto v = numbers(value(), a);
       if (v.size() != 2 && v.size() != 3) throw UsageError("--from needs X,Y or X,Y,YAW");
@@ -124,6 +141,8 @@ Options parse(arbiter::tools::Args args) {
       o.lanelet = id;
     } else if (a == "--corridors") {
       o.corridors = true;
+    } else if (a == "--lenient") {
+      o.lenient = true;
     } else if (a == "--rules") {
       o.drawRules = true;
     } else if (a == "--view") {
@@ -175,6 +194,12 @@ nlohmann::ordered_json info(const geo::LoadedMap& loaded) {
   auto round = [](double v) { return std::round(v * 100.0) / 100.0; };
   j["bounding_box_m"] = {{"min_x", round(s.bounds.min.x)}, {"min_y", round(s.bounds.min.y)},
                          {"max_x", round(s.bounds.max.x)}, {"max_y", round(s.bounds.max.y)}};
+  if (loaded.projection) {
+    const geo::ProjectionInfo& p = *loaded.projection;
+    j["projection"] = {{"kind", p.kind == geo::ProjectionKind::Utm ? "utm" : "transverse_mercator"},
+                       {"origin", {p.origin.lat, p.origin.lon}}};
+    if (p.kind == geo::ProjectionKind::Utm) j["projection"]["zone"] = std::to_string(p.utmZone) + (p.north ? "N" : "S");
+  }
   j["warnings"] = loaded.issues.size();
   return j;
 }
@@ -337,22 +362,36 @@ int runMap(arbiter::tools::Args args) {
   }
   std::optional<geo::LoadedMap> loaded;
   try {
-    const geo::UtmProjector projector(o.origin);
-    loaded = geo::loadMap(o.file, projector);
+    geo::LoadOptions options;
+    options.origin = o.origin;
+    options.projection = o.projection;
+    options.strict = !o.lenient;
+    loaded = geo::loadMap(o.file, options);
   } catch (const geo::MapLoadError& e) {
     std::cerr << "arbiter map: " << e.what() << '\n';
-    if (e.issues().size() > 1) {
-      for (const auto& issue : e.issues()) std::cerr << "  " << issue.describe() << '\n';
-    }
+    if (e.issues().size() > 1) geo::writeIssues(std::cerr, e.issues(), 20);
     return kExitBadInput;
   } catch (const std::invalid_argument& e) {
     std::cerr << "arbiter map: " << e.what() << '\n';
     return kExitBadInput;
   }
   const geo::LaneletMap& map = loaded->map();
+  std::size_t leftOut = 0;
+  if (o.lenient) {
+    // What could not be used is named, never dropped silently.
+    for (const auto& issue : loaded->issues) leftOut += issue.severity == geo::LoadIssue::Severity::Error ? 1 : 0;
+    loaded->issues = geo::asLeftOutWarnings(std::move(loaded->issues));
+  }
+  if (!loaded->issues.empty()) {
+    std::cerr << "arbiter map: " << o.file << ": " << loaded->issues.size() << " warning(s)"
+              << (leftOut > 0 ? ", " + std::to_string(leftOut) + " element(s) left out" : "") << '\n';
+    geo::writeIssues(std::cerr, loaded->issues, 20);
+  }
 
   if (o.command == "info") {
-    std::cout << info(*loaded).dump(2) << '\n';
+    nlohmann::ordered_json j = info(*loaded);
+    if (o.lenient) j["left_out"] = leftOut;
+    std::cout << j.dump(2) << '\n';
     return kExitOk;
   }
   if (o.command == "rules") {
