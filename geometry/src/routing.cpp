@@ -69,7 +69,8 @@ std::optional<Route> RoutingGraph::route(LaneletRef from, LaneletRef to) const {
   return route(from, goals);
 }
 
-std::optional<Route> RoutingGraph::route(LaneletRef from, std::span<const LaneletRef> goals) const {
+std::optional<std::vector<Route::Step>> RoutingGraph::shortestPath(LaneletRef from,
+                                                                  std::span<const LaneletRef> goals) const {
   const auto start = index_.find(from);
   if (start == index_.end()) return std::nullopt;
   std::vector<bool> isGoal(nodes_.size(), false);
@@ -117,6 +118,25 @@ std::optional<Route> RoutingGraph::route(LaneletRef from, std::span<const Lanele
     if (v == start->second) break;
   }
   std::reverse(path.begin(), path.end());
+  return path;
+}
+
+std::optional<Route> RoutingGraph::route(LaneletRef from, std::span<const LaneletRef> goals) const {
+  auto path = shortestPath(from, goals);
+  if (!path) return std::nullopt;
+  return buildRoute(std::move(*path));
+}
+
+std::optional<Route> RoutingGraph::routeThrough(std::span<const LaneletRef> waypoints) const {
+  if (waypoints.size() < 2) return std::nullopt;
+  std::vector<Route::Step> path;
+  for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
+    const LaneletRef goal[] = {waypoints[i + 1]};
+    auto leg = shortestPath(waypoints[i], goal);
+    if (!leg) return std::nullopt;
+    // The waypoint ending one leg starts the next.
+    path.insert(path.end(), leg->begin() + (path.empty() ? 0 : 1), leg->end());
+  }
   return buildRoute(std::move(path));
 }
 

@@ -42,6 +42,27 @@ TEST_F(geometry_TwoLanes, GraphHasSuccessorAndAllowedLaneChangeEdgesOnly) {
   EXPECT_FALSE(graph_.routable({1030, false}));       // crosswalk: not for cars
 }
 
+TEST_F(geometry_TwoLanes, RouteThroughWaypointsJoinsShortestLegs) {
+  // Alone, the shortest route from 1010 to 1002 changes lanes at once; through 1011 it keeps
+  // to the left lane first. The waypoints are the route's start, a lanelet of its path, its goal.
+  const LaneletRef via[] = {{1010, false}, {1011, false}, {1002, false}};
+  const auto route = graph_.routeThrough(via);
+  ASSERT_TRUE(route);
+  EXPECT_EQ(route->start().id, 1010);
+  EXPECT_EQ(route->goal().id, 1002);
+  EXPECT_EQ(route->laneChanges(), 1);
+  const auto& path = route->path();
+  EXPECT_TRUE(std::any_of(path.begin(), path.end(), [](const Route::Step& s) { return s.lanelet.id == 1011; }));
+  // The waypoint between two legs appears once.
+  EXPECT_EQ(std::count_if(path.begin(), path.end(), [](const Route::Step& s) { return s.lanelet.id == 1011; }), 1);
+  EXPECT_EQ(route->laneChangesNeeded({1011, false}), 1);
+
+  const LaneletRef one[] = {{1010, false}};
+  EXPECT_FALSE(graph_.routeThrough(one));
+  const LaneletRef blocked[] = {{1010, false}, {1012, false}, {1020, false}};  // 1012 ends at a solid line
+  EXPECT_FALSE(graph_.routeThrough(blocked));
+}
+
 TEST_F(geometry_TwoLanes, RouteCountsLaneChangesNeeded) {
   const auto route = graph_.route({1010, false}, {1020, false});
   ASSERT_TRUE(route);

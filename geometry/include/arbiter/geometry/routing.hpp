@@ -82,8 +82,13 @@ class RoutingGraph {
   std::optional<Route> route(LaneletRef from, LaneletRef to) const;
   /// Shortest route to the cheapest of several goal lanelets (e.g. a CommonRoad goal region).
   std::optional<Route> route(LaneletRef from, std::span<const LaneletRef> goals) const;
+  /// The route through the waypoints in order, each leg the shortest path from one waypoint to
+  /// the next (a loop from a parking lot back to it, a tour of given turns); nullopt if a leg
+  /// has no path or fewer than two waypoints are given.
+  std::optional<Route> routeThrough(std::span<const LaneletRef> waypoints) const;
 
  private:
+  std::optional<std::vector<Route::Step>> shortestPath(LaneletRef from, std::span<const LaneletRef> goals) const;
   Route buildRoute(std::vector<Route::Step> path) const;
 
   const LaneletMap& map_;
