@@ -67,7 +67,10 @@ std::pair<std::vector<LaneletRef>, int> routeLane(const LaneletMap& map, const R
     }
     return false;
   };
-  std::size_t lastChange = canReduce(start) ? 0 : lane.size();
+  // The last lanelet from which the change is possible; npos while none is known (the change may
+  // lie beyond maxLength: then the corridor is not cut).
+  constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  std::size_t lastChange = canReduce(start) ? 0 : kNone;
   LaneletRef cur = start;
   while (length < maxLength) {
     const auto next = route.next(map, cur);
@@ -78,7 +81,7 @@ std::pair<std::vector<LaneletRef>, int> routeLane(const LaneletMap& map, const R
     if (needed > 0 && canReduce(*next)) lastChange = lane.size() - 1;
     cur = *next;
   }
-  if (needed > 0 && lastChange < lane.size()) lane.resize(lastChange + 1);
+  if (needed > 0 && lastChange != kNone) lane.resize(lastChange + 1);
   return {lane, needed};
 }
 

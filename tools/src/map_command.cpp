@@ -26,6 +26,12 @@
 #include "arbiter/geometry/svg.hpp"
 #include "arbiter/tools/subcommand.hpp"
 
+#if defined(ARBITER_HAVE_SIMULATION)
+namespace arbiter::tools {
+int runMapGenerate(Args args);  // map_generate.cpp
+}
+#endif
+
 namespace {
 
 namespace geo = arbiter::geometry;
@@ -37,7 +43,8 @@ constexpr const char* kUsage =
     "usage: arbiter map info FILE [--origin LAT,LON]\n"
     "       arbiter map route FILE [--from X,Y[,YAW] --to X,Y] [--origin LAT,LON]\n"
     "       arbiter map svg FILE -o OUT.svg [--from X,Y[,YAW] --to X,Y] [--corridors]\n"
-    "                       [--whole-map] [--width PIXELS] [--origin LAT,LON]\n\n"
+    "                       [--whole-map] [--width PIXELS] [--origin LAT,LON]\n"
+    "       arbiter map generate --out FILE     (the embedded town as a Lanelet2 file)\n\n"
     "FILE is a Lanelet2 OSM map or a CommonRoad 2018b/2020a scenario. Coordinates are metres in\n"
     "the map frame (Lanelet2: UTM around --origin, default 49,8.4); YAW in radians.\n"
     "info prints counts as JSON; route prints the shortest route (lanelet ids, length, lane\n"
@@ -187,6 +194,9 @@ nlohmann::ordered_json routeJson(const geo::Route& route) {
 }
 
 int runMap(arbiter::tools::Args args) {
+#if defined(ARBITER_HAVE_SIMULATION)
+  if (!args.empty() && args[0] == "generate") return arbiter::tools::runMapGenerate(args.subspan(1));
+#endif
   for (const auto a : args) {
     if (a == "--help" || a == "-h") {
       std::cout << kUsage;

@@ -1,0 +1,10 @@
+arbiter_test(simulation_tests
+  SOURCES town_test.cpp
+  LIBRARIES arbiter::simulation)
+
+# `arbiter map generate` writes a file that `arbiter map info` reads back strictly (exit 0), with
+# the town's parking lots and traffic lights; a missing --out is a usage error (exit 2).
+add_test(NAME simulation_cli_map_generate
+  COMMAND sh -c "$<TARGET_FILE:arbiter> map generate --out ${CMAKE_CURRENT_BINARY_DIR}/town.osm && $<TARGET_FILE:arbiter> map info ${CMAKE_CURRENT_BINARY_DIR}/town.osm | tee /dev/stderr | grep -q '\"parking\": 3' && $<TARGET_FILE:arbiter> map info ${CMAKE_CURRENT_BINARY_DIR}/town.osm | grep -q '\"traffic_light\": 13'")
+add_test(NAME simulation_cli_map_generate_usage
+  COMMAND sh -c "$<TARGET_FILE:arbiter> map generate; [ $? -eq 2 ]")
