@@ -29,6 +29,12 @@
 #include "arbiter/geometry/traffic_rules.hpp"
 #include "arbiter/tools/subcommand.hpp"
 
+#if defined(ARBITER_HAVE_SIMULATION)
+namespace arbiter::tools {
+int runMapGenerate(Args args);  // map_generate.cpp
+}
+#endif
+
 namespace {
 
 namespace geo = arbiter::geometry;
@@ -42,7 +48,8 @@ constexpr const char* kUsage =
     "       arbiter map route FILE [--from X,Y[,YAW] --to X,Y]\n"
     "       arbiter map svg FILE -o OUT.svg [--from X,Y[,YAW] --to X,Y] [--corridors] [--rules]\n"
     "                       [--view MINX,MINY,MAXX,MAXY] [--whole-map] [--width PIXELS]\n"
-    "every command also takes [--origin LAT,LON] [--projection auto|utm|tm] [--lenient]\n\n"
+    "       arbiter map generate --out FILE     (the embedded town as a Lanelet2 file)\n"
+    "every command but generate also takes [--origin LAT,LON] [--projection auto|utm|tm] [--lenient]\n\n"
     "FILE is a Lanelet2 OSM map or a CommonRoad 2018b/2020a scenario. Coordinates are metres in\n"
     "the map frame; YAW in radians. Lanelet2 files are projected around --origin, by default the\n"
     "south-west corner of the map's nodes rounded down to 0.1 degrees (49,8.4 for Lanelet2's\n"
@@ -347,6 +354,9 @@ nlohmann::ordered_json routeJson(const geo::Route& route) {
 }
 
 int runMap(arbiter::tools::Args args) {
+#if defined(ARBITER_HAVE_SIMULATION)
+  if (!args.empty() && args[0] == "generate") return arbiter::tools::runMapGenerate(args.subspan(1));
+#endif
   for (const auto a : args) {
     if (a == "--help" || a == "-h") {
       std::cout << kUsage;
