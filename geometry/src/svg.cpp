@@ -231,6 +231,15 @@ void writeSvg(std::ostream& out, const LaneletMap& map, const SvgOptions& option
         << "' r='" << number(6.0 / scale) << "' fill='" << (i == 0 ? "#20a020" : "#d02020")
         << "' stroke='#000' stroke-width='" << number(1.0 / scale) << "'/>\n";
   }
+  for (const SvgPolyline& line : options.polylines) {
+    if (line.points.size() < 2) continue;
+    out << "<polyline points='" << frame.points(line.points) << "' fill='none' stroke='" << line.colour
+        << "' stroke-width='" << number(line.widthPixels / scale) << "' stroke-linejoin='round'";
+    if (line.dashed) out << " stroke-dasharray='" << number(6.0 / scale) << "," << number(4.0 / scale) << "'";
+    out << ">";
+    if (!line.label.empty()) out << "<title>" << line.label << "</title>";
+    out << "</polyline>\n";
+  }
   out << "</g>\n</svg>\n";
 }
 

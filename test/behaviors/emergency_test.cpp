@@ -89,6 +89,11 @@ TEST(EmergencyScenario, EvadePedestrian) {
   ASSERT_TRUE(trace.nodes[stop].hasCost && trace.nodes[evade].hasCost) << test::traceText(*graph);
   EXPECT_LT(trace.nodes[evade].cost, trace.nodes[stop].cost);
   EXPECT_NEAR(trace.nodes[evade].cost, c.damage->total, 1e-12);
+  // The stop ends short of the pedestrian, but the follower runs into it.
+  const auto& stopDamage = stack.memory->damage.at("EmergencyStop").estimate;
+  ASSERT_EQ(stopDamage.terms.size(), 1u);
+  EXPECT_EQ(stopDamage.terms.front().object, 8);
+  EXPECT_GT(stopDamage.total, 100.0 * c.damage->total);
 }
 
 TEST(EmergencyScenario, EvadeBlocked) {
