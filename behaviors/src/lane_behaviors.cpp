@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "arbiter/behaviors/driving_behaviors.hpp"
 #include "arbiter/behaviors/situation.hpp"
@@ -162,6 +163,17 @@ Command ChangeLane::command(const Environment& env, Time) {
   const auto side = side_;
   auto corridor = geometry::laneChangeCorridor(map, *env.route, from, side, cutAfter, options);
   if (!corridor) return failed(side_ == geometry::Side::Left ? "no lane to change to on the left" : "no lane to change to on the right");
+  if (!active()) {
+    // A change that cannot be done before the ego lane ends is not started (and not planned:
+    // the solve would only fail, slowly).
+    const double room = corridor->egoLaneEnd - egoArcLength(env, *corridor);
+    const double needed = std::max(p.minRoom, std::max(0.0, env.ego.speed) * p.minDuration);
+    if (room < needed) {
+      char why[96];
+      std::snprintf(why, sizeof why, "too late: %.0f m to the end of the ego lane, %.0f m needed", room, needed);
+      return failed(why);
+    }
+  }
   CorridorRequest request;
   request.corridor = std::move(*corridor);
   request.variant = variant;

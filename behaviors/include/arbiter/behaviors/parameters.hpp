@@ -76,6 +76,11 @@ struct LaneChangeParameters {
   double corridorBehind = 10.0;
   /// m/s: no lane change below this speed (a change at standstill is a turn, not a lane change).
   double minSpeed = 1.0;
+  /// A change is only started with at least max(minRoom, speed * minDuration) metres left before
+  /// the ego lane ends: a lateral move of 3.5 m takes about 2.7 s at the planner's 3 m/s^2 of
+  /// lateral acceleration (a sine profile needs sqrt(2 pi d / a)).
+  double minDuration = 2.5;  ///< s
+  double minRoom = 10.0;     ///< m
 };
 
 inline LaneChangeParameters highwayLaneChangeParameters() {
@@ -217,12 +222,12 @@ struct Parameters {
   HarmParameters harm;
   VerifierParameters verifier;
   /// Ipopt corridor planner (docs/planners.md). A converging warm-started solve takes 2-10
-  /// iterations, a cold one 10-30; one that has not converged in 60 fails (its option fails, the next one is
+  /// iterations, a cold one 7-25; one that has not converged in 40 fails (its option fails, the next one is
   /// tried). The cap is on iterations, not time, so that a decision does not depend on the
   /// machine's load; the CPU-time cap stays as a safety net only.
   planners::PlannerOptions planner = [] {
     planners::PlannerOptions o;
-    o.maxIterations = 60;
+    o.maxIterations = 40;
     o.maxCpuTime = 1.0;
     return o;
   }();
