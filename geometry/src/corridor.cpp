@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+
+#include "arbiter/geometry/locator.hpp"
 
 namespace arbiter::geometry {
 
@@ -14,6 +17,15 @@ double Corridor::speedLimitAt(double s) const {
   return std::min(speedLimits[std::min(i, speedLimits.size() - 1)], speedLimits[j]);
 }
 
+std::vector<Point2> Corridor::outline() const {
+  std::vector<Point2> ring = left.points();
+  ring.insert(ring.end(), right.points().rbegin(), right.points().rend());
+  // A lane that starts or ends in a point (its bounds share the end node) closes on itself.
+  ring = removeConsecutiveDuplicates(ring);
+  while (ring.size() > 1 && distance(ring.front(), ring.back()) <= 1e-6) ring.pop_back();
+  return ring;
+}
+
 std::pair<double, double> Corridor::lateralLimitsAt(double s) const {
   const Point2 p = reference.pointAt(s);
   return {left.project(p).distance, -right.project(p).distance};
@@ -24,10 +36,18 @@ namespace {
 /// Concatenates the lanelets' oriented bounds and centre lines into a corridor.
 void fillGeometry(const LaneletMap& map, const std::vector<LaneletRef>& lanelets, Corridor& c) {
   std::vector<Point2> centre;
+  std::vector<Point2> left = c.left.points();
+  std::vector<Point2> right = c.right.points();
+  // Consecutive lanelets share their end points: each is taken once.
+  auto append = [](std::vector<Point2>& to, const Polyline& from) {
+    auto first = from.points().begin();
+    if (!to.empty() && first != from.points().end() && distance(to.back(), *first) < 1e-6) ++first;
+    to.insert(to.end(), first, from.points().end());
+  };
   for (const LaneletRef& ref : lanelets) {
     const DirectedLanelet& d = map.directedAt(ref);
-    c.left.append(d.left);
-    c.right.append(d.right);
+    append(left, d.left);
+    append(right, d.right);
     for (const Point2& p : d.centre.points()) {
       if (!centre.empty() && distance(centre.back(), p) < 1e-6) {
         // Junction point: keep the lower of both limits there.
@@ -39,6 +59,8 @@ void fillGeometry(const LaneletMap& map, const std::vector<LaneletRef>& lanelets
     }
   }
   c.reference = Polyline(std::move(centre));
+  c.left = Polyline(std::move(left));
+  c.right = Polyline(std::move(right));
 }
 
 /// A same-direction neighbour across which the rules allow a lane change.
@@ -52,7 +74,8 @@ std::optional<LaneletRef> changeTarget(const LaneletMap& map, LaneletRef ref, Si
 }
 
 /// Lanelets of the lane from start along the route (FollowEgoLane's rule) and the lane changes
-/// still needed at its end.
+/// still needed at its end. A lanelet is never taken twice (in either direction): a route that
+/// turns back over a two-way road ends the corridor before it comes back over itself.
 std::pair<std::vector<LaneletRef>, int> routeLane(const LaneletMap& map, const Route& route,
                                                   LaneletRef start, double maxLength) {
   const int needed = *route.laneChangesNeeded(start);
@@ -67,12 +90,15 @@ std::pair<std::vector<LaneletRef>, int> routeLane(const LaneletMap& map, const R
     }
     return false;
   };
+  auto taken = [&](LaneletRef ref) {
+    return std::any_of(lane.begin(), lane.end(), [&](const LaneletRef& r) { return r.id == ref.id; });
+  };
   std::size_t lastChange = canReduce(start) ? 0 : lane.size();
   LaneletRef cur = start;
   while (length < maxLength) {
     const auto next = route.next(map, cur);
     // Successors never need fewer changes; one that needs more is past the last chance.
-    if (!next || route.laneChangesNeeded(*next) != needed) break;
+    if (!next || route.laneChangesNeeded(*next) != needed || taken(*next)) break;
     lane.push_back(*next);
     length += map.directedAt(*next).centre.length();
     if (needed > 0 && canReduce(*next)) lastChange = lane.size() - 1;
@@ -82,20 +108,128 @@ std::pair<std::vector<LaneletRef>, int> routeLane(const LaneletMap& map, const R
   return {lane, needed};
 }
 
-/// Drops the part of the corridor before arc length s0 of its reference; s = 0 is then s0.
-void trim(Corridor& c, double s0) {
-  if (s0 <= 0.0 || c.reference.size() < 2) return;
-  s0 = std::min(s0, c.reference.length());
-  const Point2 start = c.reference.pointAt(s0);
-  Polyline reference = c.reference.slice(s0, c.reference.length());
+/// Arc length on the bound where the ray from `from` along `direction` first meets it; the
+/// bound's projection of `from` if the ray misses it.
+double alongRay(const Polyline& bound, Point2 from, Point2 direction) {
+  std::optional<std::pair<double, double>> best;  // ray parameter, arc length on the bound
+  const auto& arc = bound.arcLengths();
+  for (std::size_t i = 0; i + 1 < bound.size(); ++i) {
+    const Point2 a = bound[i];
+    const Point2 d = bound[i + 1] - a;
+    const double denom = cross(direction, d);
+    if (std::abs(denom) < 1e-12) continue;
+    const double t = cross(a - from, d) / denom;          // along the ray
+    const double u = cross(a - from, direction) / denom;  // along the segment
+    if (t < -1e-9 || u < -1e-9 || u > 1.0 + 1e-9) continue;
+    if (!best || t < best->first) best = std::pair{t, arc[i] + std::clamp(u, 0.0, 1.0) * (arc[i + 1] - arc[i])};
+  }
+  return best ? best->second : bound.project(from).s;
+}
+
+/// Where the cross-section of the corridor at arc length s of its reference meets a bound: the
+/// ray along the reference's normal (to the left for the left bound).
+double crossSection(const Polyline& reference, const Polyline& bound, double s, bool leftBound) {
+  const double heading = reference.headingAt(s);
+  const Point2 normal{-std::sin(heading), std::cos(heading)};
+  return alongRay(bound, reference.pointAt(s), leftBound ? normal : normal * -1.0);
+}
+
+/// Arc length of p projected onto the first (or last) 25 m of the reference only: a corridor
+/// around a roundabout almost closes a loop, and its far end must not catch a point of its start.
+double nearEnd(const Polyline& reference, Point2 p, bool atStart) {
+  constexpr double kReach = 25.0;
+  const double length = reference.length();
+  if (length <= kReach) return reference.project(p).s;
+  if (atStart) return reference.slice(0.0, kReach).project(p).s;
+  return length - kReach + reference.slice(length - kReach, length).project(p).s;
+}
+
+/// Keeps the part of the corridor between arc lengths s0 < s1 of its reference: the reference
+/// and its speed limits are sliced, and both bounds are cut across the reference (along its
+/// normals at s0 and s1), so that the corridor's closing edges pass through the reference's
+/// ends. s = 0 is then s0.
+void slice(Corridor& c, double s0, double s1) {
+  if (c.reference.size() < 2 || c.left.size() < 2 || c.right.size() < 2) return;
+  const double length = c.reference.length();
+  // An end is kept as it is where the reference already ends on the closing edge (a lane's own
+  // end edge, however skewed). Elsewhere it is cut across the reference, never before a bound
+  // starts or after one ends, so that the cross-section meets both: lanelets side by side
+  // rarely start on one line, and a kinked closing edge would leave the reference's end outside.
+  auto onEdge = [](Point2 a, Point2 b, Point2 p) { return Polyline({a, b}).project(p).distance < 1e-6; };
+  const bool cutStart = s0 > 1e-9 || !onEdge(c.left.front(), c.right.front(), c.reference.front());
+  const bool cutEnd = s1 < length - 1e-9 || !onEdge(c.left.back(), c.right.back(), c.reference.back());
+  if (!cutStart && !cutEnd) return;
+  if (cutStart) {
+    s0 = std::max({s0, nearEnd(c.reference, c.left.front(), true), nearEnd(c.reference, c.right.front(), true)});
+  }
+  if (cutEnd) {
+    s1 = std::min({s1, nearEnd(c.reference, c.left.back(), false), nearEnd(c.reference, c.right.back(), false)});
+  }
+  s0 = std::clamp(s0, 0.0, length);
+  s1 = std::clamp(s1, s0, length);
+  const double l0 = cutStart ? crossSection(c.reference, c.left, s0, true) : 0.0;
+  const double l1 = cutEnd ? crossSection(c.reference, c.left, s1, true) : c.left.length();
+  const double r0 = cutStart ? crossSection(c.reference, c.right, s0, false) : 0.0;
+  const double r1 = cutEnd ? crossSection(c.reference, c.right, s1, false) : c.right.length();
+  Polyline reference = c.reference.slice(s0, s1);
   std::vector<double> speeds;
   speeds.reserve(reference.size());
   for (const double s : reference.arcLengths()) speeds.push_back(c.speedLimitAt(s0 + s));
-  c.left = c.left.slice(c.left.project(start).s, c.left.length());
-  c.right = c.right.slice(c.right.project(start).s, c.right.length());
+  c.left = c.left.slice(l0, std::max(l0, l1));
+  c.right = c.right.slice(r0, std::max(r0, r1));
   c.reference = std::move(reference);
   c.speedLimits = std::move(speeds);
-  c.egoLaneEnd = std::max(0.0, c.egoLaneEnd - s0);
+  c.egoLaneEnd = std::clamp(c.egoLaneEnd - s0, 0.0, s1 - s0);
+}
+
+/// A simple polygon (CGAL) with the reference inside: its start inside (or, as both ends lie
+/// on the closing edges, within a micrometre of the outline) and no crossing of the outline.
+bool valid(const Corridor& c) {
+  if (c.reference.size() < 2 || c.left.size() < 2 || c.right.size() < 2) return false;
+  const std::vector<Point2> ring = c.outline();
+  if (ring.size() < 3 || !isSimplePolygon(ring)) return false;
+  std::vector<Point2> reference = c.reference.points();
+  // Ends on the closing edges: step them a micrometre inwards along the reference, so that
+  // rounding cannot put them outside.
+  const double length = c.reference.length();
+  if (length > 1e-5) {
+    reference.front() = c.reference.pointAt(1e-6);
+    reference.back() = c.reference.pointAt(length - 1e-6);
+  }
+  return polygonContainsPolyline(ring, reference);
+}
+
+/// Drops the lanelets of a list whose centre line starts beyond the corridor's end.
+void dropBeyondEnd(const LaneletMap& map, const Polyline& before, double end, std::vector<LaneletRef>& lanelets) {
+  while (lanelets.size() > 1 && before.project(map.directedAt(lanelets.back()).centre.front()).s > end + 1e-6) {
+    lanelets.pop_back();
+  }
+}
+
+/// Real maps have lanelets with bounds that cross (a curb's end bent back, a lane drawn over its
+/// neighbour): a corridor that is not a simple polygon with its reference inside is shortened
+/// to its longest prefix that is (bisection to 1 cm). false if not even its first metre is.
+bool keepValidPrefix(const LaneletMap& map, Corridor& c) {
+  if (valid(c)) return true;
+  constexpr double kShortest = 1.0;
+  const double length = c.length();
+  auto prefix = [&](double s) {
+    Corridor p = c;
+    slice(p, 0.0, s);
+    return p;
+  };
+  if (length < kShortest || !valid(prefix(kShortest))) return false;
+  double good = kShortest;
+  double bad = length;
+  while (bad - good > 0.01) {
+    const double mid = 0.5 * (good + bad);
+    (valid(prefix(mid)) ? good : bad) = mid;
+  }
+  const Polyline before = c.reference;
+  c = prefix(good);
+  dropBeyondEnd(map, before, good, c.lanelets);
+  dropBeyondEnd(map, before, good, c.targetLanelets);
+  return true;
 }
 
 /// Arc length on the ego lanelet's centre line where the corridor starts.
@@ -115,7 +249,8 @@ std::optional<Corridor> followLaneCorridor(const LaneletMap& map, const Route& r
   std::tie(c.lanelets, c.laneChangesNeeded) = routeLane(map, route, ego, options.maxLength + offset);
   fillGeometry(map, c.lanelets, c);
   c.egoLaneEnd = c.reference.length();
-  trim(c, offset);
+  slice(c, offset, c.reference.length());
+  if (!keepValidPrefix(map, c)) return std::nullopt;
   return c;
 }
 
@@ -128,7 +263,7 @@ Corridor laneCorridor(const LaneletMap& map, LaneletRef start, const CorridorOpt
     const auto next = std::find_if(d.successors.begin(), d.successors.end(), [&](const LaneletRef& s) {
       const DirectedLanelet* n = map.directed(s);
       return n != nullptr && n->lanelet->vehicleAccess &&
-             std::find(c.lanelets.begin(), c.lanelets.end(), s) == c.lanelets.end();
+             std::none_of(c.lanelets.begin(), c.lanelets.end(), [&](const LaneletRef& r) { return r.id == s.id; });
     });
     if (next == d.successors.end()) break;
     cur = *next;
@@ -137,7 +272,10 @@ Corridor laneCorridor(const LaneletMap& map, LaneletRef start, const CorridorOpt
   }
   fillGeometry(map, c.lanelets, c);
   c.egoLaneEnd = c.reference.length();
-  trim(c, startOffset(map, start, options));
+  slice(c, startOffset(map, start, options), c.reference.length());
+  // A lane without a route is still a corridor: shortened where its geometry breaks, and empty
+  // (no bounds) if even its first metre is broken.
+  if (!keepValidPrefix(map, c)) c = Corridor{};
   return c;
 }
 
@@ -149,19 +287,17 @@ std::optional<Corridor> laneChangeCorridor(const LaneletMap& map, const Route& r
   if (!target) return std::nullopt;
 
   // Target lane: along the route if it is on it, else simply down the lane (untrimmed: the
-  // whole corridor is trimmed at the end).
+  // whole corridor is sliced at the end).
   CorridorOptions whole = options;
   whole.from.reset();
   const double offset = startOffset(map, ego, options);
   whole.maxLength += offset;
   if (options.from) cutAfter += map.directedAt(ego).centre.project(*options.from).s;
-  Corridor targetLane;
-  if (route.contains(*target)) {
-    targetLane = *followLaneCorridor(map, route, *target, whole);
-  } else {
-    targetLane = laneCorridor(map, *target, whole);
-  }
-  // Ego lane up to the cut.
+  std::optional<Corridor> targetLane;
+  if (route.contains(*target)) targetLane = followLaneCorridor(map, route, *target, whole);
+  if (!targetLane) targetLane = laneCorridor(map, *target, whole);
+  if (targetLane->reference.size() < 2) return std::nullopt;
+  // Ego lane up to the cut (never a lanelet twice).
   Corridor egoLane;
   egoLane.lanelets.push_back(ego);
   double length = map.directedAt(ego).centre.length();
@@ -172,6 +308,9 @@ std::optional<Corridor> laneChangeCorridor(const LaneletMap& map, const Route& r
       if (succ.empty()) break;
       next = succ.front();
     }
+    if (std::any_of(egoLane.lanelets.begin(), egoLane.lanelets.end(), [&](const LaneletRef& r) { return r.id == next->id; })) {
+      break;
+    }
     cur = *next;
     egoLane.lanelets.push_back(cur);
     length += map.directedAt(cur).centre.length();
@@ -181,28 +320,32 @@ std::optional<Corridor> laneChangeCorridor(const LaneletMap& map, const Route& r
   Corridor c;
   c.kind = side == Side::Left ? Corridor::Kind::LaneChangeLeft : Corridor::Kind::LaneChangeRight;
   c.lanelets = egoLane.lanelets;
-  c.targetLanelets = targetLane.lanelets;
-  c.reference = targetLane.reference;
-  c.speedLimits = targetLane.speedLimits;
-  c.laneChangesNeeded = targetLane.laneChangesNeeded;
-  const Point2 cut = egoLane.reference.pointAt(std::min(cutAfter, egoLane.reference.length()));
-  c.egoLaneEnd = c.reference.project(cut).s;
+  c.targetLanelets = targetLane->lanelets;
+  c.reference = targetLane->reference;
+  c.speedLimits = targetLane->speedLimits;
+  c.laneChangesNeeded = targetLane->laneChangesNeeded;
+  // Along the target lane's reference: where the ego lane starts, where it is cut (never past
+  // the end of either lane: a target lane shorter than the cut ends the ego part with it).
+  const Polyline& tc = c.reference;
+  const double targetLength = tc.length();
+  const double start = std::clamp(tc.project(egoLane.reference.front()).s, 0.0, targetLength);
+  const Point2 cutPoint = egoLane.reference.pointAt(std::min(cutAfter, egoLane.reference.length()));
+  const double egoEnd = tc.project(egoLane.reference.back()).s;
+  const double cut = std::clamp(std::min(tc.project(cutPoint).s, egoEnd), start, targetLength);
   // The far bound is the target lane's; the near one follows the ego lane's outer bound up to
-  // the cut and then steps onto the target lane's (the shared line).
-  const Polyline& egoOuter = side == Side::Left ? egoLane.right : egoLane.left;
-  const Polyline& targetInner = side == Side::Left ? targetLane.right : targetLane.left;
-  Polyline near = egoOuter.slice(0.0, egoOuter.project(cut).s);
-  near.append(targetInner.slice(targetInner.project(cut).s, targetInner.length()));
-  if (side == Side::Left) {
-    c.left = targetLane.left;
-    c.right = std::move(near);
-  } else {
-    c.right = targetLane.right;
-    c.left = std::move(near);
-  }
-  if (options.from) {
-    trim(c, std::max(0.0, c.reference.project(*options.from).s - options.behind));
-  }
+  // the cut's cross-section and then the target lane's inner bound (the shared line).
+  const bool left = side == Side::Left;
+  const Polyline& egoOuter = left ? egoLane.right : egoLane.left;
+  const Polyline& targetInner = left ? targetLane->right : targetLane->left;
+  Polyline near = egoOuter.slice(0.0, crossSection(tc, egoOuter, cut, !left));
+  near.append(targetInner.slice(crossSection(tc, targetInner, cut, !left), targetInner.length()));
+  (left ? c.left : c.right) = left ? targetLane->left : targetLane->right;
+  (left ? c.right : c.left) = std::move(near);
+  c.egoLaneEnd = cut;
+  // Start where both lanes run side by side, then (with options.from) behind the ego.
+  slice(c, start, targetLength);
+  if (options.from) slice(c, c.reference.project(*options.from).s - options.behind, c.reference.length());
+  if (!keepValidPrefix(map, c)) return std::nullopt;
   return c;
 }
 

@@ -297,6 +297,81 @@ std::optional<std::pair<LaneletRef, double>> LaneletLocator::nearest(Point2 p,
   return best;
 }
 
+bool isSimplePolygon(std::span<const Point2> ring) {
+  if (ring.size() < 3) return false;
+  Polygon polygon;
+  for (const Point2& p : ring) polygon.push_back(toCgal(p));
+  return polygon.is_simple();
+}
+
+bool polygonContains(std::span<const Point2> ring, Point2 p) {
+  const std::size_t n = ring.size();
+  if (n < 3) return false;
+  const CgalPoint q = toCgal(p);
+  bool in = false;
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    const CgalPoint a = toCgal(ring[i]);
+    const CgalPoint b = toCgal(ring[j]);
+    // On an edge (exactly): inside.
+    if (CGAL::orientation(a, b, q) == CGAL::COLLINEAR && CGAL::collinear_are_ordered_along_line(a, q, b)) return true;
+    // Crossing number with a ray to +x; half-open in y so that vertices count once.
+    if ((a.y() > q.y()) != (b.y() > q.y())) {
+      // q is left of the upward edge (or right of the downward one): the ray crosses it.
+      const auto side = a.y() < b.y() ? CGAL::orientation(a, b, q) : CGAL::orientation(b, a, q);
+      if (side == CGAL::LEFT_TURN) in = !in;
+    }
+  }
+  return in;
+}
+
+bool polygonContainsPolyline(std::span<const Point2> ring, std::span<const Point2> line) {
+  if (line.empty()) return true;
+  if (ring.size() < 3 || !polygonContains(ring, line.front())) return false;
+  // A dense grid over the ring's edges (compressed rows: counts, offsets, indices), so that
+  // each segment of the line meets only the edges near it.
+  BoundingBox box;
+  for (const Point2& p : ring) box.extend(p);
+  for (const Point2& p : line) box.extend(p);
+  const double w = std::max(box.max.x - box.min.x, 1e-3);
+  const double h = std::max(box.max.y - box.min.y, 1e-3);
+  const double cell = std::max(1.0, 2.0 * std::sqrt(w * h / static_cast<double>(ring.size())));
+  const long nx = static_cast<long>(w / cell) + 1;
+  const long ny = static_cast<long>(h / cell) + 1;
+  auto cx = [&](double x) { return std::clamp(static_cast<long>((x - box.min.x) / cell), 0L, nx - 1); };
+  auto cy = [&](double y) { return std::clamp(static_cast<long>((y - box.min.y) / cell), 0L, ny - 1); };
+  auto forCells = [&](Point2 a, Point2 b, auto&& visit) {
+    for (long x = cx(std::min(a.x, b.x)); x <= cx(std::max(a.x, b.x)); ++x) {
+      for (long y = cy(std::min(a.y, b.y)); y <= cy(std::max(a.y, b.y)); ++y) visit(static_cast<std::size_t>(x * ny + y));
+    }
+  };
+  const std::size_t n = ring.size();
+  std::vector<CgalPoint> points;
+  points.reserve(n);
+  for (const Point2& p : ring) points.push_back(toCgal(p));
+  std::vector<std::size_t> offsets(static_cast<std::size_t>(nx * ny) + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) forCells(ring[i], ring[(i + 1) % n], [&](std::size_t k) { ++offsets[k + 1]; });
+  for (std::size_t k = 1; k < offsets.size(); ++k) offsets[k] += offsets[k - 1];
+  std::vector<std::size_t> edges(offsets.back());
+  std::vector<std::size_t> fill(offsets.begin(), offsets.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) forCells(ring[i], ring[(i + 1) % n], [&](std::size_t k) { edges[fill[k]++] = i; });
+  std::vector<std::size_t> stamp(n, 0);
+  for (std::size_t j = 0; j + 1 < line.size(); ++j) {
+    const CgalPoint a = toCgal(line[j]);
+    const CgalPoint b = toCgal(line[j + 1]);
+    bool crosses = false;
+    forCells(line[j], line[j + 1], [&](std::size_t k) {
+      for (std::size_t e = offsets[k]; e < offsets[k + 1] && !crosses; ++e) {
+        const std::size_t i = edges[e];
+        if (stamp[i] == j + 1) continue;  // already tested for this segment
+        stamp[i] = j + 1;
+        crosses = properlyCross(a, b, points[i], points[(i + 1) % n]);
+      }
+    });
+    if (crosses) return false;
+  }
+  return true;
+}
+
 bool LaneletLocator::isSimple(Id lanelet) const {
   const auto it = impl_->byId.find(lanelet);
   return it != impl_->byId.end() && impl_->entries[it->second].polygon.is_simple();

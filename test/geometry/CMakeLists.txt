@@ -1,5 +1,5 @@
 arbiter_test(geometry_tests
-  SOURCES loader_test.cpp routing_test.cpp collision_test.cpp traffic_rules_test.cpp
+  SOURCES loader_test.cpp routing_test.cpp collision_test.cpp traffic_rules_test.cpp corridor_test.cpp
   LIBRARIES arbiter::geometry)
 
 # Licence guard for CGAL (issue 6): run by scripts/test through ctest.

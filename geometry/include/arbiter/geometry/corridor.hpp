@@ -35,6 +35,8 @@ struct Corridor {
   int laneChangesNeeded = 0;  ///< lane changes still needed at the corridor's end
 
   double length() const { return reference.length(); }
+  /// The corridor's polygon: the left bound, then the right bound backwards.
+  std::vector<Point2> outline() const;
   /// Speed limit of the lanelet at arc length s (the lower one at a lanelet border).
   double speedLimitAt(double s) const;
   /// Lateral distance of the left (> 0) and right (< 0) bound from the reference at s.

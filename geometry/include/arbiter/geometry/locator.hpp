@@ -70,6 +70,18 @@ class LaneletLocator {
 
 namespace arbiter::geometry {
 
+/// CGAL's Polygon_2::is_simple of the ring (closed implicitly): no edge crosses or touches
+/// another except consecutive ones at their common vertex. A repeated consecutive vertex makes a
+/// ring non-simple, as in CGAL.
+bool isSimplePolygon(std::span<const Point2> ring);
+/// Whether p lies inside the ring or on its outline, by the exact even-odd rule (valid for any
+/// ring, simple or not).
+bool polygonContains(std::span<const Point2> ring, Point2 p);
+/// Whether a polyline lies inside a simple ring (its outline included): its first point is
+/// contained and none of its segments properly crosses an edge of the ring (exact predicates,
+/// edges found through a grid). For a ring that is not simple the answer means nothing.
+bool polygonContainsPolyline(std::span<const Point2> ring, std::span<const Point2> line);
+
 /// Shortest route from a start position (with heading, if known) to a goal position or goal
 /// lanelets: every drivable directed lanelet under the start (heading-aligned if yaw is given)
 /// is tried against every one under the goal. No route if either is off the drivable lanelets
