@@ -37,13 +37,13 @@ struct StreetClass {
   double width;
   int speedKmh;
 };
-// Arterials: A, D (2 lanes, 50), B (3 lanes, 60), W (3 lanes, 50), V, E (2 lanes, 50);
+// Arterials: A, D (2 lanes, 50), B (2 lanes, 60), W (3 lanes, 50), V, E (2 lanes, 50);
 // side streets C, K1, K3 (one lane, 30).
 StreetClass colClass(int c) {
   switch (c) {
     case V: return {2, 3.5, 50};
     case W: return {3, 3.5, 50};
-    case B: return {3, 3.5, 60};
+    case B: return {2, 3.5, 60};
     case E: return {2, 3.5, 50};
     default: return {1, 3.25, 30};
   }
@@ -129,23 +129,55 @@ class TownBuilder {
     }
   }
 
-  // B between A and C: the southbound lanes of point E. Entering from the left turn at C, the
-  // ego is on lane 2 (leftmost); the route turns right onto A from lane 0. The dashed line
-  // between lanes 2 and 1 ends 75 m after the start, the one between lanes 1 and 0 after 244 m:
-  // from 1 m in, FollowEgoLane's corridor is 74 m and ChangeLaneRight's 243 m long (PAPER.md).
-  static constexpr double kP1West = 500.0;  // the lot P1 spans x in [500, 580] north of A
-  static constexpr double kP1East = 580.0;
-  static constexpr double kEChange21 = 75.0;
-  static constexpr double kEChange10 = 244.0;
+  // P1, the experiment's lot, north of A between K1 and B: x in [520, 600]. Its edge is the
+  // westbound lane's kerb; the route's goal lanelet ends at its east edge.
+  static constexpr double kP1West = 520.0;
+  static constexpr double kP1East = 600.0;
+
+  // Point E (PAPER.md): B southbound between C and A, two lanes. The ego, which turned left from
+  // C onto lane 1 (the left one), may change lanes only on one dashed stretch; the route turns
+  // right onto A from lane 0 and ends beside P1. E lies kEAt into that stretch, which ends
+  // kFollowLaneAhead after E: FollowEgoLane's corridor (it ends at the last lanelet from which
+  // the needed change is possible) reaches 74 m ahead. Lane 0 from the stretch's start, through
+  // the right turn and along A to the route's goal, is kEAt + kChangeLaneRightAhead long:
+  // ChangeLaneRight's corridor (on lane 0, no change needed) ends at the goal, 243 m ahead.
+  // Before the stretch the lanes are separated by a solid line, so E is where ChangeLaneRight
+  // first becomes applicable.
   static constexpr double kEAt = 1.0;
+  static constexpr double kFollowLaneAhead = PointE{}.followLaneLength;         // 74 m
+  static constexpr double kChangeLaneRightAhead = PointE{}.changeLaneRightLength;  // 243 m
+
+  struct PointELayout {
+    double dashStart = 0.0;  ///< southbound driving distance on B where the dashed stretch starts
+    double dashEnd = 0.0;
+    double turn = 0.0;       ///< length of the right turn's centre line
+    double afterTurn = 0.0;  ///< A westbound from the junction to the goal's end
+  };
+  /// The stretch from the geometry: B's road of `length` m between A and C, the right turn as
+  /// buildJunction lays it (connectPath between the lane ends), A up to P1's east edge.
+  static PointELayout pointELayout(double length) {
+    const StreetClass b = colClass(B), a = rowClass(A);
+    const Pose from{{kX[B] - (b.lanes - 0.5) * b.width, kY[A] + edgeNorth(A)}, -kPi / 2};
+    const Pose to{{kX[B] - edgeWest(B), kY[A] + (a.lanes - 0.5) * a.width}, kPi};
+    PointELayout e;
+    e.turn = connectPath(from, to).length();
+    e.afterTurn = to.p.x - kP1East;
+    e.dashStart = length - (kEAt + kChangeLaneRightAhead - e.afterTurn - e.turn);
+    e.dashEnd = e.dashStart + kEAt + kFollowLaneAhead;
+    // Room for the solid line after the left turn and before the right turn's stop line.
+    if (e.dashStart < 10.0 || length - e.dashEnd < 20.0) {
+      throw std::logic_error("town: point E does not fit on B (dashed stretch " + std::to_string(e.dashStart) +
+                             " to " + std::to_string(e.dashEnd) + " m of " + std::to_string(length) + " m)");
+    }
+    return e;
+  }
   static void pointESpec(RoadSpec& spec, double length) {
-    spec.marking = [](bool forward, int divider, double u0, double u1, double L) {
-      (void)u0;
+    const PointELayout e = pointELayout(length);
+    spec.marking = [e](bool forward, int, double u0, double u1, double L) {
       if (forward) return (u0 >= 10.0 - 1e-6 && u1 <= L - 30.0 + 1e-6) ? Marking::Dashed : Marking::Solid;
-      const double end = divider == 1 ? kEChange21 : kEChange10;
-      return u1 <= end + 1e-6 ? Marking::Dashed : Marking::Solid;
+      return (u0 >= e.dashStart - 1e-6 && u1 <= e.dashEnd + 1e-6) ? Marking::Dashed : Marking::Solid;
     };
-    spec.stations = {10.0, length - 30.0, length - kEChange21, length - kEChange10};
+    spec.stations = {10.0, length - 30.0, length - e.dashStart, length - e.dashEnd};
   }
 
   /// A one-way road of lanes kHighwayLane wide: a highway carriageway (100 km/h, edge lines,
@@ -327,7 +359,7 @@ class TownBuilder {
       info_.parkingAreas.push_back(area);
       info_.parkingSpots.push_back({name, area, spot});
     };
-    lot("P1", road(rowKey(A, K1)).frontageWays.at(0), {0.0, 40.0}, Pose2{{555.0, 27.0}, kPi / 2});
+    lot("P1", road(rowKey(A, K1)).frontageWays.at(0), {0.0, 40.0}, Pose2{{kP1East - 25.0, 27.0}, kPi / 2});
     lot("P2", road(rowKey(D, K1)).frontageWays.at(0), {0.0, -40.0}, Pose2{{510.0, 650.0}, -kPi / 2});
     lot("P3", road(colKey(V, A)).frontageWays.at(0), {-40.0, 0.0}, Pose2{{-397.0, 160.0}, kPi});
   }
@@ -353,7 +385,8 @@ class TownBuilder {
     const Road& aLot = road(rowKey(A, K1));  // A between K1 and B: the lot P1 lies north of it
     const double L = aLot.length;
     const double x0 = kX[K1] + edgeEast(K1);
-    // Westbound driving distance u = L - s; the lot's edge is the westbound kerb at x in [500, 580].
+    // Westbound driving distance u = L - s; the lot's edge is the westbound kerb at x in
+    // [kP1West, kP1East].
     const double frontageU0 = L - (kP1East - x0);
     const Id start = aLot.laneletAt(false, 0, frontageU0 + 1.0);
     const Id goal = aLot.laneletAt(false, 0, frontageU0 - 1.0);
@@ -386,7 +419,7 @@ class TownBuilder {
     x.description =
         "from the lot P1 on A westbound: right onto W (two lane changes to the left), left onto C, right onto V, "
         "right onto D, right onto E, through the roundabout, right onto A, right onto K3, left onto C, left onto B "
-        "(point E: two lane changes to the right), right onto A and into P1";
+        "(point E: one lane change to the right), right onto A and into P1";
     TownRoute& f = info_.full;
     f.name = "full";
     f.via = {start, rightToW, leftToC2, rightToV, straightToRamp, exitCurve, fromExit, roundaboutExit, cornerToA,
@@ -398,16 +431,25 @@ class TownBuilder {
         "the experiment's route, but from V straight on to the on-ramp, east on the highway and off at the exit onto "
         "E; it starts parked in P1 (LeaveGarage)";
 
-    // Point E: B southbound, lane 2 (leftmost), 1 m after the left turn from C.
+    // Point E: B southbound, lane 1 (the left one), kEAt into the dashed stretch.
     const Road& b = road(colKey(B, A));
-    info_.pointE.lanelet = b.laneletAt(false, 2, kEAt);
-    info_.pointE.pose = Pose2{{kX[B] - 1.75, b.reference.points.back().y - kEAt}, -kPi / 2};
-    info_.places["B south lane 2 at E"] = info_.pointE.lanelet;
+    const PointELayout layout = pointELayout(b.length);
+    const double eAt = layout.dashStart + kEAt;
+    for (const double u : {layout.dashStart, layout.dashEnd}) {
+      // The stretch is whole lanelets (stations closer than 0.5 m would have been merged).
+      const auto atStation = [&](double s) { return std::abs(b.length - u - s) < 1e-9; };
+      if (std::none_of(b.stations.begin(), b.stations.end(), atStation)) {
+        throw std::logic_error("town: point E's stretch does not start and end at stations of B");
+      }
+    }
+    const StreetClass bClass = colClass(B);
+    info_.pointE.lanelet = b.laneletAt(false, 1, eAt);
+    info_.pointE.pose = Pose2{{kX[B] - 0.5 * bClass.width, b.reference.points.back().y - eAt}, -kPi / 2};
     info_.places["W north lane 0 after the right turn"] = road(colKey(W, A)).laneletAt(true, 0, 20.0);
     info_.places["D east lane 0 at P2"] = road(rowKey(D, K1)).laneletAt(true, 0, 510.0 - (kX[K1] + edgeEast(K1)));
     info_.places["B north lane 0"] = b.laneletAt(true, 0, 150.0);
-    info_.places["B south lane 1 at E"] = b.laneletAt(false, 1, kEAt);
-    info_.places["B south lane 0 at E"] = b.laneletAt(false, 0, kEAt);
+    info_.places["B south lane 1 at E"] = info_.pointE.lanelet;
+    info_.places["B south lane 0 at E"] = b.laneletAt(false, 0, eAt);
   }
 
   OsmDocument doc_;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <set>
 
 #include "arbiter/geometry/corridor.hpp"
@@ -202,7 +203,8 @@ TEST_F(simulation_Town, DefaultRoutesLoopFromTheLotBackToIt) {
     // Ends beside the lot P1: the goal lanelet's end is within ParkNearGoal's reach (40 m).
     const auto& goal = map().directedAt(route->goal());
     EXPECT_LT(geo::distance(goal.centre.back(), info().experiment.parking.pose.position), 40.0);
-    EXPECT_GE(route->laneChanges(), 4);
+    // Two in a row on W (right after a turn, before the next one) and one at point E.
+    EXPECT_GE(route->laneChanges(), 3);
   }
   // Only the full route takes the highway, from the on-ramp to the exit.
   auto uses = [](const geo::Route& r, Id id) {
@@ -294,35 +296,96 @@ TEST_F(simulation_Town, TwoTurnsInARowNeedTwoLaneChangesInARow) {
   EXPECT_EQ(route->laneChangesNeeded(middle.leftNeighbour->lanelet), here - 2);
 }
 
+// The corridors of point E, measured as the behaviors build them: from the ego's position, 250 m
+// long at most (behaviors::LaneFollowParameters), ChangeLaneRight's ego lane cut after 80 m.
+geo::CorridorOptions pointEOptions(const PointE& e) {
+  geo::CorridorOptions options;
+  options.maxLength = 250.0;
+  options.from = e.pose.position;
+  options.behind = 10.0;
+  return options;
+}
+double aheadOf(const geo::Corridor& c, const Pose2& pose) { return c.length() - c.reference.project(pose.position).s; }
+
 TEST_F(simulation_Town, PointEHasThePapersCorridorLengths) {
+  // PAPER.md: J_FollowEgoLane = -25.0 + 1 * 10.0, J_ChangeLaneRight = -33.4 + 0 * 10.0 + 5.0.
   const auto route = townRoute(*graph_, info().experiment);
   ASSERT_TRUE(route);
   const auto& e = info().pointE;
   const geo::LaneletRef ego{e.lanelet, false};
   ASSERT_TRUE(route->contains(ego));
-  // The ego is on the leftmost of three lanes and the route needs it on the rightmost (it turns
-  // right at A): no lane on the left, two on the right.
+  // The ego is on the left one of two lanes and the route needs it on the right one.
   const auto& d = map().directedAt(ego);
   EXPECT_FALSE(d.leftNeighbour && d.leftNeighbour->sameDirection);
-  ASSERT_TRUE(d.rightNeighbour);
-  const auto& middle = map().directedAt(d.rightNeighbour->lanelet);
-  ASSERT_TRUE(middle.rightNeighbour && middle.rightNeighbour->sameDirection);
-  EXPECT_EQ(route->laneChangesNeeded(ego), 2);
+  ASSERT_TRUE(d.rightNeighbour && d.rightNeighbour->sameDirection && d.rightNeighbour->laneChangeAllowed);
+  const auto& right = map().directedAt(d.rightNeighbour->lanelet);
+  EXPECT_FALSE(right.rightNeighbour && right.rightNeighbour->sameDirection);
+  EXPECT_EQ(route->laneChangesNeeded(ego), 1);
+  EXPECT_EQ(route->laneChangesNeeded(right.ref), 0);
   // The ego pose lies on the lanelet, heading along it.
   EXPECT_EQ(locator_->locate(e.pose, &*route), ego);
 
-  geo::CorridorOptions options;
-  options.maxLength = 250.0;  // the behaviors' corridor length (behaviors::LaneFollowParameters)
-  options.from = e.pose.position;
-  options.behind = 10.0;
+  const auto options = pointEOptions(e);
   const auto follow = geo::followLaneCorridor(map(), *route, ego, options);
   ASSERT_TRUE(follow);
-  EXPECT_NEAR(follow->length() - follow->reference.project(e.pose.position).s, 74.0, 0.05);
-  EXPECT_EQ(follow->laneChangesNeeded, 2);
+  EXPECT_NEAR(aheadOf(*follow, e.pose), e.followLaneLength, 0.05);
+  EXPECT_EQ(follow->laneChangesNeeded, 1);
   const auto change = geo::laneChangeCorridor(map(), *route, ego, geo::Side::Right, 80.0, options);
   ASSERT_TRUE(change);
-  EXPECT_NEAR(change->length() - change->reference.project(e.pose.position).s, 243.0, 0.05);
-  EXPECT_EQ(change->laneChangesNeeded, 1);
+  EXPECT_NEAR(aheadOf(*change, e.pose), e.changeLaneRightLength, 0.05);
+  EXPECT_EQ(change->laneChangesNeeded, 0);
+  // Its end is the route's goal, not the corridors' length limit.
+  EXPECT_EQ(change->targetLanelets.back().id, route->goal().id);
+  EXPECT_LT(change->length(), options.maxLength);
+}
+
+TEST_F(simulation_Town, PointEIsWhereChangeLaneRightFirstBecomesApplicable) {
+  // From the left turn onto B up to E's lanelet a solid line keeps the ego on the left lane, so
+  // the cost arbitrator first weighs both corridors at E (with the paper's lengths).
+  const auto route = townRoute(*graph_, info().experiment);
+  ASSERT_TRUE(route);
+  geo::LaneletRef ref{info().pointE.lanelet, false};
+  int before = 0;
+  for (;;) {
+    const auto& preds = map().directedAt(ref).predecessors;
+    const auto on =
+        std::find_if(preds.begin(), preds.end(), [&](const geo::LaneletRef& p) { return route->contains(p); });
+    ASSERT_NE(on, preds.end());
+    ref = *on;
+    const auto& p = map().directedAt(ref);
+    if (p.lanelet->attributes.count("turn_direction")) {
+      EXPECT_EQ(p.lanelet->attributes.at("turn_direction"), "left");
+      break;
+    }
+    ++before;
+    EXPECT_EQ(route->laneChangesNeeded(ref), 1);
+    ASSERT_TRUE(p.rightNeighbour && p.rightNeighbour->sameDirection);
+    EXPECT_FALSE(p.rightNeighbour->laneChangeAllowed) << "lanelet " << ref.id;
+  }
+  EXPECT_GE(before, 1);
+}
+
+TEST_F(simulation_Town, PointEsChangeLaneRightCorridorRunsThroughTheRightTurn) {
+  // The curve is what makes ChangeLaneRight's expected speed lower than on a straight road.
+  const auto route = townRoute(*graph_, info().experiment);
+  ASSERT_TRUE(route);
+  const auto& e = info().pointE;
+  const auto change =
+      geo::laneChangeCorridor(map(), *route, {e.lanelet, false}, geo::Side::Right, 80.0, pointEOptions(e));
+  ASSERT_TRUE(change);
+  int rightTurns = 0;
+  for (const auto& ref : change->targetLanelets) {
+    const auto& attributes = map().lanelet(ref.id)->attributes;
+    const auto it = attributes.find("turn_direction");
+    if (it != attributes.end()) rightTurns += it->second == "right" ? 1 : 100;
+  }
+  EXPECT_EQ(rightTurns, 1);
+  // The reference turns a quarter to the right: from south to west.
+  const auto& ref = change->reference;
+  EXPECT_NEAR(geo::normalizeAngle(ref.headingAt(ref.length()) - ref.headingAt(0.0)), -std::numbers::pi / 2, 0.02);
+  // Speed limits along it: B's 60 km/h, then 50 from the turn on.
+  EXPECT_NEAR(change->speedLimits.front() * 3.6, 60.0, 1e-6);
+  EXPECT_NEAR(change->speedLimits.back() * 3.6, 50.0, 1e-6);
 }
 
 TEST_F(simulation_Town, StartsAndParkingSpotsAreWhereTheDrivesNeedThem) {

@@ -58,10 +58,14 @@ struct TownRoute {
   std::string description;
 };
 
-/// PAPER.md's point E: the ego on the leftmost lane of a three-lane arterial whose route turns
-/// right. From `pose`, FollowEgoLane's corridor (geometry::followLaneCorridor: it ends at the
-/// last lanelet from which the needed lane change is still possible) reaches 74 m ahead and
-/// ChangeLaneRight's (geometry::laneChangeCorridor) 243 m.
+/// PAPER.md's point E: the ego on the left one of the two southbound lanes of B, 1 m into the
+/// only stretch where it may change to the right lane; ahead, the route turns right onto A from
+/// the right lane and ends beside the lot P1. From `pose`, FollowEgoLane's corridor
+/// (geometry::followLaneCorridor: it ends at the last lanelet from which the needed lane change
+/// is still possible) reaches 74 m ahead with one lane change still needed; ChangeLaneRight's
+/// (geometry::laneChangeCorridor) runs through the right turn to the route's goal, 243 m ahead,
+/// with none needed. Before the stretch a solid line keeps the ego on its lane, so E is where
+/// ChangeLaneRight first becomes applicable.
 struct PointE {
   Pose2 pose;
   Id lanelet = 0;
@@ -94,7 +98,7 @@ struct TownInfo {
   std::vector<Id> onRamp;   ///< lanelets tagged ramp=on
   std::vector<Id> exitRamp; ///< lanelets tagged ramp=off
   std::vector<int> speedLimitsKmh;  ///< the distinct posted limits
-  /// Named lanelets for scenarios and tests, e.g. "B south lane 2 at E", "A west lane 0 at P1".
+  /// Named lanelets for scenarios and tests, e.g. "B south lane 1 at E", "A west lane 0 at P1".
   std::map<std::string, Id> places;
   Id place(const std::string& name) const;
 };
