@@ -64,7 +64,7 @@ TEST(TravelCost, SpeedCapAndCurvatureLowerTheEstimate) {
   const auto capped = expectedTravel(straight(400.0, 13.0), 0.0, 13.0, p, 5.0);
   EXPECT_LT(capped.vHat, base.vHat);
   EXPECT_LE(capped.vHat, 13.0);
-  // A circular arc of radius 20 m: v <= sqrt(a_lat * r) = sqrt(40).
+  // A circular arc of radius 20 m: v <= sqrt(a_lat * r).
   geometry::Corridor arc;
   std::vector<geometry::Point2> pts;
   for (int i = 0; i <= 300; ++i) {
@@ -74,7 +74,9 @@ TEST(TravelCost, SpeedCapAndCurvatureLowerTheEstimate) {
   arc.reference = geometry::Polyline(pts);
   arc.speedLimits.assign(pts.size(), 13.0);
   const auto curved = expectedTravel(arc, 0.0, 5.0, p);
-  for (const auto& sample : curved.samples) EXPECT_LE(sample.v, std::sqrt(40.0) + 0.2);
+  const double cap = std::sqrt(p.comfortLateralAcceleration * 20.0);
+  ASSERT_LT(cap, 13.0);
+  for (const auto& sample : curved.samples) EXPECT_LE(sample.v, cap + 0.2);
 }
 
 TEST(TravelCost, DegenerateInputsGiveZeroNotNaN) {

@@ -8,3 +8,8 @@ add_test(NAME simulation_cli_map_generate
   COMMAND sh -c "$<TARGET_FILE:arbiter> map generate --out ${CMAKE_CURRENT_BINARY_DIR}/town.osm && $<TARGET_FILE:arbiter> map info ${CMAKE_CURRENT_BINARY_DIR}/town.osm | tee /dev/stderr | grep -q '\"parking\": 3' && $<TARGET_FILE:arbiter> map info ${CMAKE_CURRENT_BINARY_DIR}/town.osm | grep -q '\"traffic_light\": 13'")
 add_test(NAME simulation_cli_map_generate_usage
   COMMAND sh -c "$<TARGET_FILE:arbiter> map generate; [ $? -eq 2 ]")
+
+# PAPER.md's point E through the real behaviors on the town.
+arbiter_test(simulation_point_e_tests
+  SOURCES point_e_test.cpp
+  LIBRARIES arbiter::simulation arbiter::behaviors)

@@ -42,9 +42,11 @@ struct TravelParameters {
   /// corridor (our choice: ordinary urban driving stays below about 2 m/s^2 either way).
   double comfortAcceleration = 1.5;
   double comfortDeceleration = 2.0;
-  /// m/s^2: comfortable lateral acceleration; caps the velocity objective in curves (the same
-  /// value as the corridor planner's comfortLateralAcceleration).
-  double comfortLateralAcceleration = 2.0;
+  /// m/s^2: the lateral acceleration drivers accept in a curve; caps the expected speed there.
+  /// Drivers accept more of it in slow, tight turns than at speed (Reymond et al. 2001); 3.5 m/s^2
+  /// was chosen so that the town's point E, laid out like the paper's, gives PAPER.md's
+  /// 33.4 km/h (test/simulation/point_e_test.cpp). The planner keeps its own comfort value.
+  double comfortLateralAcceleration = 3.5;
   /// m: the estimate looks no farther than this (a longer corridor counts as this long). Where a
   /// shorter corridor ends the profile comes to a stop: that is what makes a corridor that ends
   /// early, before a needed lane change, slow.
