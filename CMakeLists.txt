@@ -15,7 +15,10 @@ include(CTest)          # defines BUILD_TESTING (ON by default)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-option(ARBITER_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
+# Off in a plain CMake build: a user's compiler may warn where ours does not. The project's own
+# scripts (scripts/test, scripts/demo, CI) turn it on, and every build type is kept warning-free
+# with GCC 12 (test/downstream builds Release with it on).
+option(ARBITER_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(ARBITER_BUILD_BENCHMARKS "Build the Google Benchmark suites in bench/" ON)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

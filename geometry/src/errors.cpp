@@ -7,15 +7,23 @@
 namespace arbiter::geometry {
 
 std::string LoadIssue::describe() const {
+  // Appended piece by piece: `":" + std::to_string(...)` trips a false -Wrestrict of GCC 12 at -O3.
   std::string out = file;
-  if (line) out += ":" + std::to_string(*line);
+  if (line) {
+    out += ':';
+    out += std::to_string(*line);
+  }
   out += severity == Severity::Error ? ": error: " : ": warning: ";
   if (!element.empty()) {
     out += element;
-    if (id) out += " " + std::to_string(*id);
+    if (id) {
+      out += ' ';
+      out += std::to_string(*id);
+    }
     out += ": ";
   }
-  return out + message;
+  out += message;
+  return out;
 }
 
 namespace {

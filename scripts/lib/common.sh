@@ -25,7 +25,8 @@ ensure_packages() {
 configure() {
   if [ ! -f "$ARBITER_BUILD/build.ninja" ]; then
     log "configuring into $ARBITER_BUILD"
-    cmake -S "$ARBITER_ROOT" -B "$ARBITER_BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@"
+    cmake -S "$ARBITER_ROOT" -B "$ARBITER_BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DARBITER_WARNINGS_AS_ERRORS=ON "$@"
   fi
 }
 
