@@ -42,6 +42,10 @@ double outsideCorridor(const Environment& env, const geometry::Corridor& corrido
     const double offset = -0.5 * v.length + segment * (k + 0.5);
     const Point2 centre = env.ego.pose.position + Point2{c, sn} * offset;
     const auto p = corridor.reference.project(centre);
+    // A circle behind the corridor's start (the ego just past the start of its lanelet: the
+    // corridor begins there) projects onto the start point, and its distance is no lateral
+    // offset; the planner's bounds begin at the reference's start, so it is not judged here.
+    if (p.s <= 1e-9 && k + 1 < n) continue;
     const auto [left, right] = corridor.lateralLimitsAt(p.s);
     worst = std::max({worst, p.lateral + radius - left, right - (p.lateral - radius)});
   }

@@ -14,10 +14,13 @@ ExitFromHighway::ExitFromHighway(std::string name, std::shared_ptr<const Paramet
 
 namespace {
 
-/// The route leaves the highway within `distance` along the ego's lane (no lane change needed).
+/// The route leaves the highway within `distance` along the ego's lane: following the route's
+/// lanelets from the ego's (routeAhead stops where the route needs a lane change) reaches an exit
+/// ramp or a lanelet off the highway. Lane changes the route needs after the exit, in town, do
+/// not matter here.
 bool exitAhead(const Environment& env, double distance) {
   if (!env.map || !env.route || !env.egoLanelet || !env.route->contains(*env.egoLanelet)) return false;
-  if (!isHighway(env, *env.egoLanelet) || laneChangesNeededHere(env) != 0) return false;
+  if (!isHighway(env, *env.egoLanelet)) return false;
   const auto& map = env.map->map();
   for (const auto& lane : detail::routeAhead(env, distance)) {
     if (lane.start <= 0.0) continue;

@@ -13,3 +13,8 @@ add_test(NAME simulation_cli_map_generate_usage
 arbiter_test(simulation_point_e_tests
   SOURCES point_e_test.cpp
   LIBRARIES arbiter::simulation arbiter::behaviors)
+
+# The highway behaviors on the town's highway: merging from the on-ramp, following, exiting.
+arbiter_test(simulation_highway_tests
+  SOURCES highway_test.cpp
+  LIBRARIES arbiter::simulation arbiter::behaviors)
