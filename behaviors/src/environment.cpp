@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "arbiter/behaviors/command.hpp"
 #include "arbiter/behaviors/situation.hpp"
 #include "traffic_context.hpp"
 
@@ -127,6 +128,35 @@ void Environment::prepare(double ruleLookAhead) {
   if (!map) return;
   egoLanelet = locateEgo(*map, route.get(), ego.pose);
   rules = detail::trafficContext(*this, ruleLookAhead);
+}
+
+std::string_view toString(CommandKind kind) {
+  switch (kind) {
+    case CommandKind::Corridor: return "corridor";
+    case CommandKind::Trajectory: return "trajectory";
+  }
+  return "?";
+}
+
+std::string_view toString(TurnSignal signal) {
+  switch (signal) {
+    case TurnSignal::Off: return "off";
+    case TurnSignal::Left: return "left";
+    case TurnSignal::Right: return "right";
+    case TurnSignal::Hazard: return "hazard";
+  }
+  return "?";
+}
+
+std::string_view toString(ObjectRole role) {
+  switch (role) {
+    case ObjectRole::Leader: return "leader";
+    case ObjectRole::TargetLeader: return "target leader";
+    case ObjectRole::TargetFollower: return "target follower";
+    case ObjectRole::Yield: return "yield";
+    case ObjectRole::Pedestrian: return "pedestrian";
+  }
+  return "?";
 }
 
 }  // namespace arbiter::behaviors

@@ -15,6 +15,16 @@ std::filesystem::path example(const char* name) {
   return std::filesystem::path(ARBITER_SOURCE_DIR) / "examples/graphs" / name;
 }
 
+TEST(Names, EveryCommandEnumHasAName) {
+  // Declared in command.hpp and used by the bindings and the recordings (they failed to link).
+  EXPECT_EQ(toString(CommandKind::Corridor), "corridor");
+  EXPECT_EQ(toString(CommandKind::Trajectory), "trajectory");
+  EXPECT_EQ(toString(TurnSignal::Right), "right");
+  EXPECT_EQ(toString(TurnSignal::Hazard), "hazard");
+  EXPECT_EQ(toString(ObjectRole::TargetFollower), "target follower");
+  EXPECT_EQ(toString(ObjectRole::Pedestrian), "pedestrian");
+}
+
 TEST(Graphs, FullGraphDescribesAsThePaperGraphFile) {
   const auto root = automatedDrivingGraph();
   const auto described = arbitration::describe(*root);
