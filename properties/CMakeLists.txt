@@ -9,5 +9,6 @@ arbiter_module(properties SOURCES
   src/checks.cpp
   src/properties.cpp
   src/stateful.cpp
-  src/runner.cpp)
+  src/runner.cpp
+  src/fallback_search.cpp)
 target_link_libraries(arbiter_properties PUBLIC arbiter::arbitration rapidcheck PRIVATE arbiter::examples)

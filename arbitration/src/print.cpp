@@ -70,6 +70,7 @@ std::string violationsText(ContractViolation v) {
   add(ContractViolation::NotInvocable, "declared always-invocable but was not");
   add(ContractViolation::Committed, "declared never-commits but committed");
   add(ContractViolation::Threw, "declared no-throw but threw");
+  add(ContractViolation::CostNotFinite, "declared finite costs but an estimate was NaN or threw");
   return text;
 }
 

@@ -34,6 +34,7 @@ void validateStructure(const GraphStructure& s) {
     if (n.kind == NodeKind::Cost && !(std::isfinite(n.minDwell) && n.minDwell >= 0.0)) {
       invalid(s, i, "minDwell must be finite and >= 0");
     }
+    if (n.kind != NodeKind::Cost && n.finiteCost) invalid(s, i, "finiteCost is a contract of cost arbitrators only (C5)");
     for (std::size_t k = 0; k < n.children.size(); ++k) {
       const auto c = n.children[k];
       if (c <= static_cast<std::int32_t>(i) || static_cast<std::size_t>(c) >= s.size()) {

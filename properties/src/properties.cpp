@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <ostream>
 
+#include "arbiter/properties/fallback_search.hpp"
 #include "arbiter/properties/reference.hpp"
 #include "arbiter/properties/stateful.hpp"
 
@@ -75,27 +76,23 @@ void fallbackNotShadowed(const Scope& scope) {
     auto shape = scope.shape;
     shape.wellFormed = true;
     s = *genGraphStructure(shape);
-    // I2's static premise: no other last resort (it never fails) competes with the fallback.
+    // Random graphs: the fallback is the only last resort. Then no other option is sure to
+    // decide (that needs a behavior that is always invocable and never fails), so by the
+    // semantics the fallback can be selected from every state; the kernel must agree.
     RC_PRE(std::count_if(s.begin(), s.end(), [](const arb::NodeInfo& n) { return isLastResort(n); }) == 1);
   }
   RC_PRE(isWellFormed(s));
   const auto state = *genInvState(s);
-  // The inputs most hostile to every other option: nothing invocable or committed, every
-  // command rejected, and where no contract forbids it, the command throws.
-  arb::AbstractInputs hostile{std::vector<arb::LeafInputs>(s.size())};
-  for (auto& v : hostile.nodes) {
-    v.accepted = false;
-    v.fault = arb::Fault::CommandThrows;
-  }
-  enforceContracts(s, hostile);
-  Harness h(s);
-  h.restore(state);
-  const auto r = h.tick(hostile, kRestoredStart);
+  // I2: from every Inv state, *some* admissible inputs select the fallback: conditions, verdicts,
+  // faults, cost estimates (NaN too, unless finiteCost) and the time, exhaustively through the
+  // kernel (fallback_search.hpp). Fixed "hostile" inputs are not enough: a committed step that
+  // is rejected aborts its sequence (Q4), where an uncommitted one would advance.
   const auto fallback = s[0].children.back();
-  if (r.escaped || r.leaf != fallback) {
-    RC_FAIL("from this state, with every other option failing, the decision is " +
-            (r.command ? "'" + s[static_cast<std::size_t>(r.leaf)].name + "'" : r.reason) +
-            ", not the fallback: it is shadowed (I2)");
+  const auto found = searchFallbackInputs(s, state, fallback);
+  RC_PRE(found.result != FallbackSearch::Result::TooLarge);
+  if (found.result == FallbackSearch::Result::NoInputs) {
+    RC_FAIL("from this state no inputs select the fallback '" + s[static_cast<std::size_t>(fallback)].name + "' (searched " +
+            std::to_string(found.ticks) + " ticks through the kernel): it is shadowed (I2)");
   }
 }
 

@@ -1,6 +1,8 @@
-// Rules L1-L4 (lifecycle) and C1-C4 (contract monitors).
+// Rules L1-L4 (lifecycle) and C1-C5 (contract monitors).
 
 #include <gtest/gtest.h>
+
+#include <limits>
 
 #include "probe.hpp"
 
@@ -189,6 +191,30 @@ TEST(RuleC4, UndeclaredContractsAreNotBreached) {
   g.tick({}, at(0));
   g.tick({}, at(1));
   EXPECT_FALSE(g.trace().anyContractViolation());
+}
+
+TEST(RuleC5, FiniteCostBreachIsRecordedOnTheCostArbitratorAndChangesNothing) {
+  // C5 is a promise of the estimators; a NaN estimate or a throwing estimator breaks it. The
+  // option still fails (K2): monitors only record.
+  for (const bool declared : {false, true}) {
+    Probes p;
+    auto a = p.make("A", true);
+    auto b = p.make("B", true);
+    auto cost = std::make_shared<Cost>("Cost", probeCost(), CostSettings{.finiteCost = declared});
+    cost->addOption(a).addOption(b, {}, [](const World&, const Cmd&, Time) -> double { throw std::runtime_error("none"); });
+    auto root = std::make_shared<Priority>("Root");
+    root->addOption(cost).addOption(p.fallback());
+    TestGraph g(root, probeVerifier());
+    a->cost = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_EQ(chosen(g.tick({}, at(0))), "SafeStop");
+    EXPECT_EQ(has(g.trace().nodes[1].violations, ContractViolation::CostNotFinite), declared);
+    EXPECT_EQ(g.trace().nodes[2].outcome, Outcome::CostFailed);
+    a->cost = 1.0;  // finite costs keep the promise
+    b->inv = false;
+    EXPECT_EQ(chosen(g.tick({}, at(1))), "A");
+    EXPECT_FALSE(g.trace().anyContractViolation());
+    EXPECT_EQ(describe(*root)[1].finiteCost, declared);
+  }
 }
 
 }  // namespace

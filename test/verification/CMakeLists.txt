@@ -1,6 +1,6 @@
 # Verification: graph files, lint, SMT proof, replay, SMT-LIB cross-check (z3 and cvc5 CLIs),
 # and the conformance property of the encoding to the kernel (RapidCheck).
-arbiter_test(verification_tests SOURCES format_test.cpp lint_test.cpp smt_test.cpp
+arbiter_test(verification_tests SOURCES format_test.cpp lint_test.cpp smt_test.cpp shadow_test.cpp
   LIBRARIES arbiter::verification arbiter::examples)
 
 # A command line with only the verification subcommands, so the CLI tests do not depend on the
@@ -35,6 +35,7 @@ if(TARGET arbiter_properties)
     "RC_PARAMS of the conformance property run by ctest")
   verification_rc_test(verification_conformance_tests conformance_test.cpp "${ARBITER_CONFORMANCE_RC_PARAMS}")
   verification_rc_test(verification_screening_tests screening_test.cpp "seed=31337 max_success=150")
+  verification_rc_test(verification_shadow_property_tests shadow_property_test.cpp "seed=1515 max_success=300")
 endif()
 
 # SPIN: the Promela model of the paper's and broken graphs, trails replayed in the kernel, and

@@ -219,6 +219,7 @@ Json writeNode(const arb::GraphStructure& s, std::size_t i) {
   if (n.kind == arb::NodeKind::Cost) {
     j["hysteresis"] = n.hysteresis;
     j["minDwell"] = n.minDwell;
+    if (n.finiteCost) j["finiteCost"] = true;
   }
   if (n.kind == arb::NodeKind::Random) j["seed"] = n.seed;
   if (n.kind != arb::NodeKind::Behavior) {
@@ -238,7 +239,8 @@ Json graphDocument(const arb::GraphStructure& structure) {
 }
 
 void readNode(const At& at, arb::GraphStructure& out, std::int32_t parent, std::int32_t indexInParent) {
-  at.expectObject({"name", "kind", "flags", "weight", "contracts", "hysteresis", "minDwell", "seed", "options", "comment"});
+  at.expectObject({"name", "kind", "flags", "weight", "contracts", "hysteresis", "minDwell", "finiteCost", "seed", "options",
+                   "comment"});
   arb::NodeInfo info;
   if (!at.has("name")) at.fail("missing key \"name\"");
   info.name = at.key("name").string();
@@ -294,6 +296,11 @@ void readNode(const At& at, arb::GraphStructure& out, std::int32_t parent, std::
     const double x = v.number();
     if (!(std::isfinite(x) && x >= 0.0)) v.fail(std::string(key) + " must be finite and >= 0");
     (std::string(key) == "hysteresis" ? info.hysteresis : info.minDwell) = x;
+  }
+  if (at.has("finiteCost")) {
+    const auto f = at.key("finiteCost");
+    if (info.kind != arb::NodeKind::Cost) f.fail("finiteCost is a contract of cost arbitrators only (C5)");
+    info.finiteCost = f.boolean();
   }
   if (at.has("seed")) {
     if (info.kind != arb::NodeKind::Random) at.key("seed").fail("a seed is only meaningful for a random arbitrator");

@@ -172,7 +172,7 @@ std::shared_ptr<Node<Env, Cmd>> buildFromStructure(
       }
       case NodeKind::Cost: {
         auto a = std::make_shared<CostArbitrator<Env, Cmd>>(info.name, CostEstimator<Env, Cmd>{},
-                                                            CostSettings{info.hysteresis, Time{info.minDwell}});
+                                                            CostSettings{info.hysteresis, Time{info.minDwell}, info.finiteCost});
         for (auto c : info.children) {
           const auto& option = structure[static_cast<std::size_t>(c)];
           auto estimator = estimatorFor(option, c);

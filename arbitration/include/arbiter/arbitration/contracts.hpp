@@ -34,6 +34,7 @@ enum class ContractViolation : std::uint8_t {
   NotInvocable = 1u << 0,  ///< declared alwaysInvocable, invocation() returned false or threw
   Committed = 1u << 1,     ///< declared neverCommits, commitment() returned true
   Threw = 1u << 2,         ///< declared noThrow, a call threw
+  CostNotFinite = 1u << 3, ///< a cost arbitrator declared finiteCost (C5), an estimate was NaN or threw
 };
 
 constexpr ContractViolation operator|(ContractViolation a, ContractViolation b) noexcept {

@@ -13,6 +13,10 @@ struct CostSettings {
   /// The active option is kept, whatever the costs, while it has been active for less than
   /// this and is applicable and accepted (K4). Finite, >= 0; 0 disables it.
   Time minDwell{0.0};
+  /// C5: a declared contract of the estimators: every estimate of an option's command is a
+  /// number (never NaN) and no estimator throws. The checkers may assume it (docs/semantics.md,
+  /// section 11); the kernel monitors it and records a breach on this arbitrator.
+  bool finiteCost = false;
 };
 
 template <typename Env, typename Cmd>

@@ -57,6 +57,7 @@ DescribedGraph<Env, Cmd> describeWithNodes(Node<Env, Cmd>& root) {
     if (const auto* cost = dynamic_cast<const CostArbitrator<Env, Cmd>*>(f.node)) {
       info.hysteresis = cost->settings().hysteresis;
       info.minDwell = cost->settings().minDwell.count();
+      info.finiteCost = cost->settings().finiteCost;
     }
     if (const auto* random = dynamic_cast<const RandomArbitrator<Env, Cmd>*>(f.node)) info.seed = random->seed();
     if (f.parent >= 0) out.structure[static_cast<std::size_t>(f.parent)].children.push_back(index);

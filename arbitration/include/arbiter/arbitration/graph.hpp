@@ -229,6 +229,7 @@ class Graph {
     const CostEstimator<Env, Cmd>* estimator = nullptr;  // as an option of a cost parent
     double hysteresis = 0.0;
     Time minDwell{0.0};
+    bool finiteCost = false;  // C5, cost arbitrators
   };
 
   // Memo of one tick (S1). Conditions: -1 not yet evaluated.
@@ -269,6 +270,7 @@ class Graph {
       sl.weight = info.weight;
       sl.hysteresis = info.hysteresis;
       sl.minDwell = Time{info.minDwell};
+      sl.finiteCost = info.finiteCost;
       sl.firstChild = static_cast<std::int32_t>(childIndex_.size());
       sl.childCount = static_cast<std::int32_t>(info.children.size());
       childIndex_.insert(childIndex_.end(), info.children.begin(), info.children.end());
@@ -502,10 +504,12 @@ class Graph {
       const auto& command = *commands_[static_cast<std::size_t>(scratch(c).leaf)];
       if (!guarded(c, [&] { cost = (*slot(c).estimator)(*env_, command, now_); })) {
         fail(c, Outcome::CostFailed, "the cost estimator threw");  // K2
+        if (sl.finiteCost) violate(i, ContractViolation::CostNotFinite);  // C5
         continue;
       }
       if (std::isnan(cost)) {
         fail(c, Outcome::CostFailed, "the cost estimate is NaN");  // K2
+        if (sl.finiteCost) violate(i, ContractViolation::CostNotFinite);  // C5
         continue;
       }
       const double effective = k == active ? cost - sl.hysteresis : cost;  // K3

@@ -101,6 +101,7 @@ struct NodeInfo {
   double hysteresis = 0.0;    ///< cost arbitrators
   double minDwell = 0.0;      ///< cost arbitrators, seconds
   std::uint64_t seed = 0;     ///< random arbitrators
+  bool finiteCost = false;    ///< cost arbitrators: the declared contract C5 of their estimators
 };
 
 using GraphStructure = std::vector<NodeInfo>;
