@@ -35,7 +35,7 @@ if(TARGET arbiter_properties)
     "RC_PARAMS of the conformance property run by ctest")
   verification_rc_test(verification_conformance_tests conformance_test.cpp "${ARBITER_CONFORMANCE_RC_PARAMS}")
   verification_rc_test(verification_screening_tests screening_test.cpp "seed=31337 max_success=150")
-  verification_rc_test(verification_shadow_property_tests shadow_property_test.cpp "seed=1515 max_success=300")
+  verification_rc_test(verification_shadow_property_tests shadow_property_test.cpp "seed=1515 max_success=400")
 endif()
 
 # SPIN: the Promela model of the paper's and broken graphs, trails replayed in the kernel, and

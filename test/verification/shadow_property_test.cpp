@@ -22,19 +22,11 @@ namespace ver = arbiter::verification;
 namespace props = arbiter::properties;
 using Result = props::FallbackSearch::Result;
 
-std::vector<ver::StateClass> classesOf(const arb::GraphStructure& s) {
-  std::vector<ver::StateClass> out{{}};
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i].kind == arb::NodeKind::Behavior) out.push_back({static_cast<std::int32_t>(i)});
-  }
-  return out;
-}
-
 /// The brute-force verdict per class; states of a class get random `since` values (the
 /// verdict must not depend on them: time is an input).
 std::vector<bool> bruteForce(const arb::GraphStructure& s, const ver::ShadowAnalysis& a, std::int32_t fallback) {
   std::vector<bool> selectable;
-  for (const auto& c : classesOf(s)) {
+  for (const auto& c : ver::stateClasses(s)) {
     auto state = a.stateOf(c);
     for (std::size_t i = 0; i < s.size(); ++i) {
       if (state.activeOption[i] >= 0) state.activeSince[i] = 0.5 * *rc::gen::inRange(0, 7);
@@ -51,13 +43,25 @@ RC_GTEST_PROP(ShadowExact, AnalysisEqualsBruteForceInEveryStateClass, ()) {
   const auto fallback = ver::fallbackOf(s);
   RC_PRE(fallback >= 0);
   const ver::ShadowAnalysis a(s, fallback);
-  const auto classes = classesOf(s);
+  const auto classes = ver::stateClasses(s);
   const auto brute = bruteForce(s, a, fallback);
   for (std::size_t k = 0; k < classes.size(); ++k) {
     RC_ASSERT_FALSE(a.canSelectFallback(classes[k]) != brute[k]);
   }
   RC_ASSERT(a.verdict().shadowed == (std::find(brute.begin(), brute.end(), false) != brute.end()));
   RC_TAG(a.verdict().shadowed ? "shadowed" : "not shadowed", classes.size() - 1);
+}
+
+RC_GTEST_PROP(ShadowExact, SmtVerdictEqualsBruteForce, ()) {
+  const auto s = *arbiter::test::genAdversarialGraph();
+  const auto fallback = ver::fallbackOf(s);
+  RC_PRE(fallback >= 0);
+  const ver::ShadowAnalysis a(s, fallback);
+  const auto brute = bruteForce(s, a, fallback);
+  const bool notShadowed = std::find(brute.begin(), brute.end(), false) == brute.end();
+  const auto report = ver::verifySmt(s, {.shrink = false});
+  RC_ASSERT(report.shadow.verdict == (notShadowed ? ver::CheckResult::Verdict::Holds : ver::CheckResult::Verdict::Violated));
+  RC_TAG(notShadowed ? "not shadowed" : "shadowed");
 }
 
 /// The property I2_FallbackNotShadowed of `arbiter properties --graph` on one graph.

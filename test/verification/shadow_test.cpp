@@ -4,11 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 #include "arbiter/verification/lint.hpp"
 #include "arbiter/verification/replay.hpp"
 #include "arbiter/verification/shadow.hpp"
+#include "arbiter/verification/smt.hpp"
 #include "graph_text.hpp"
 
 namespace {
@@ -17,6 +19,7 @@ namespace arb = arbiter::arbitration;
 namespace ver = arbiter::verification;
 using arbiter::test::graph;
 using arbiter::test::nodeNamed;
+using Verdict = ver::CheckResult::Verdict;
 
 ver::ShadowVerdict verdictOf(const arb::GraphStructure& s) { return ver::ShadowAnalysis(s, ver::fallbackOf(s)).verdict(); }
 
@@ -56,6 +59,26 @@ TEST_P(HandDerived, VerdictAndWitnesses) {
   const auto v = verdictOf(s);
   EXPECT_EQ(v.shadowed, GetParam().shadowed) << GetParam().why << "\n" << v.why;
   witnessesSelectTheFallbackInTheKernel(s);
+}
+
+TEST_P(HandDerived, TheSmtEngineAgreesAndItsCounterexampleReplays) {
+  const auto s = graph(GetParam().graph);
+  const auto report = ver::verifySmt(s);
+  EXPECT_EQ(report.shadow.verdict, GetParam().shadowed ? Verdict::Violated : Verdict::Holds)
+      << GetParam().why << "\n" << report.shadow.detail;
+  const auto i2 = std::find_if(report.results.begin(), report.results.end(), [](const auto& r) { return r.id == "I2"; });
+  ASSERT_NE(i2, report.results.end());
+  if (!GetParam().shadowed || i2->verdict != Verdict::Violated) return;
+  // The counterexample's state is one from which no inputs select F; the kernel, run on the
+  // recorded (hostile) inputs, shows the option that decides instead, and the run-time check
+  // names I2.
+  ASSERT_TRUE(i2->counterexample);
+  const auto run = ver::runReplay(ver::replayOf(s, *i2));
+  ASSERT_EQ(run.size(), 1u);
+  EXPECT_NE(run[0].trace.selectedLeaf, ver::fallbackOf(s));
+  bool shown = false;
+  for (const auto& x : run[0].violations) shown = shown || x.invariant == "I2";
+  EXPECT_TRUE(shown) << run[0].trace.summary.str();
 }
 
 INSTANTIATE_TEST_SUITE_P(

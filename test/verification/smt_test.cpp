@@ -156,15 +156,18 @@ TEST(SmtLib, Z3AndCvc5AgreeWithTheInProcessCheck) {
     for (const auto& c : report.results) {
       if (c.id == "I6") continue;
       SCOPED_TRACE(c.id);
-      // The export splits I3-I5 per arbitrator ("I5:<node>") and I2 into reach and shadow parts:
-      // an invariant holds iff every part is unsat (the witness: iff it is sat).
+      // The export splits I3-I5 per arbitrator ("I5:<node>") and I2 into its reach part and one
+      // shadow part per class of states ("I2-shadow:<class>"): an invariant holds iff every part
+      // is unsat, except the witness and the shadow parts, which hold iff sat (some inputs
+      // select the fallback from that class).
       bool holds = true;
       std::size_t parts = 0;
       for (const auto& [id, answer] : z3) {
-        const bool part = id == c.id || id.rfind(c.id + ":", 0) == 0 || (c.id == "I2" && id == "I2-shadow");
+        const bool shadowPart = c.id == "I2" && id.rfind("I2-shadow:", 0) == 0;
+        const bool part = id == c.id || id.rfind(c.id + ":", 0) == 0 || shadowPart;
         if (!part) continue;
         ++parts;
-        holds = holds && answer == (c.id == "I2-witness" ? "sat" : "unsat");
+        holds = holds && answer == (c.id == "I2-witness" || shadowPart ? "sat" : "unsat");
       }
       EXPECT_GT(parts, 0u);
       EXPECT_EQ(holds, c.verdict == Verdict::Holds);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "arbiter/verification/lint.hpp"
+#include "arbiter/verification/shadow.hpp"
 
 namespace arbiter::verification {
 
@@ -33,7 +34,7 @@ std::shared_ptr<arb::Node<Env, Cmd>> buildReplayGraph(const arb::GraphStructure&
 }
 
 std::vector<RuntimeViolation> checkTick(const arb::GraphStructure& s, const arb::GraphState& before,
-                                        const arb::AbstractInputs& inputs, const arb::DecisionTrace& t) {
+                                        const arb::DecisionTrace& t) {
   std::vector<RuntimeViolation> out;
   const auto rec = [&](std::int32_t i) -> const arb::NodeRecord& { return t.nodes[static_cast<std::size_t>(i)]; };
   const auto name = [&](std::int32_t i) { return "'" + s[static_cast<std::size_t>(i)].name + "'"; };
@@ -50,19 +51,16 @@ std::vector<RuntimeViolation> checkTick(const arb::GraphStructure& s, const arb:
       out.push_back({"I2", "every option of the root before the last fails, yet the fallback " + name(fallback) +
                                " is not selected (" + t.summary.str() + ")"});
     } else if (t.selectedLeaf != fallback) {
-      // The proof's favourable inputs (lint.hpp, favourableInput), conditions, verdict and fault.
-      bool minimal = true;
-      for (std::size_t i = 0; i < s.size(); ++i) {
-        if (s[i].kind != arb::NodeKind::Behavior) continue;
-        const auto& v = inputs.nodes[i];
-        const auto want = favourableInput(s, i, fallback);
-        minimal = minimal && v.invocation == want.invocation && v.commitment == want.commitment &&
-                  v.accepted == want.accepted && v.fault == want.fault;
-      }
-      if (minimal) {
-        out.push_back({"I2", "every behavior but the fallback is as inactive as its contracts allow, yet " +
-                                 (t.selectedLeaf >= 0 ? name(t.selectedLeaf) : std::string("nothing")) +
-                                 " is selected instead of " + name(fallback) + ": the fallback is shadowed"});
+      // Not shadowed: a kernel run shows one input; whether *no* input selects F from the state
+      // before the tick is the exact analysis' answer (shadow.hpp), shared with the SMT engine.
+      const ShadowAnalysis analysis(s, fallback);
+      const auto cls = analysis.classOf(before);
+      if (!analysis.canSelectFallback(cls)) {
+        const std::string why = analysis.verdict().shadowed && analysis.verdict().at == cls
+                              ? analysis.verdict().why
+                              : "no input selects " + name(fallback) + " from " + analysis.describe(cls);
+        out.push_back({"I2", (t.selectedLeaf >= 0 ? name(t.selectedLeaf) : std::string("nothing")) + " is selected instead of " +
+                                 name(fallback) + ", and from this state no inputs select it: " + why});
       }
     }
   }
@@ -131,7 +129,7 @@ std::vector<ReplayTickResult> runReplay(const ReplayFile& replay) {
     (void)graph.tick(inputs, arb::Time{tick.time});
     r.trace = graph.trace();
     r.after = graph.state();
-    r.violations = checkTick(replay.structure, r.before, inputs, r.trace);
+    r.violations = checkTick(replay.structure, r.before, r.trace);
     out.push_back(std::move(r));
   }
   return out;

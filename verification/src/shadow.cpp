@@ -159,6 +159,14 @@ Outcomes activeSequence(bool atFirst, bool hasNext, Outcomes first, Outcomes nex
 
 // ----- construction ------------------------------------------------------------------------------
 
+std::vector<StateClass> stateClasses(const arb::GraphStructure& structure) {
+  std::vector<StateClass> out{{}};
+  for (std::size_t i = 0; i < structure.size(); ++i) {
+    if (structure[i].kind == arb::NodeKind::Behavior) out.push_back({static_cast<std::int32_t>(i)});
+  }
+  return out;
+}
+
 namespace {
 
 Outcomes behaviorOutcomes(const arb::NodeInfo& b, bool active, bool isFallback) {

@@ -22,6 +22,7 @@
 
 #include "arbiter/verification/lint.hpp"
 #include "arbiter/verification/replay.hpp"
+#include "arbiter/verification/shadow.hpp"
 
 namespace arbiter::verification {
 
@@ -395,6 +396,7 @@ class Encoding {
         std::vector<z3::expr> take;
         for (std::size_t k = 0; k < count; ++k) {
           const auto& o = node(child(i, k));
+          if (info.finiteCost) addContract(*o.in.costOk);  // C5: every estimate is a number
           n.costed.push_back(fresh(name("costed", k), n.cand[k] && *o.in.costOk));
           n.effSpec.push_back(fresh(name("eff", k), *o.in.cost - z3::ite(n.act[k], h, ctx_.real_val(0))));
           const z3::expr eff = mutation_ == Mutation::IgnoreHysteresis ? *o.in.cost : n.effSpec.back();
@@ -503,35 +505,10 @@ class Encoding {
                  "' is not selected", 0}};
   }
 
-  /// The inputs most favourable to the fallback, for one behavior (lint.hpp).
+  /// The inputs most favourable to the fallback, for one behavior (lint.hpp): a first guess
+  /// for the witness (every other behavior as inactive as its contracts allow).
   [[nodiscard]] arb::LeafInputs favourableInput(std::size_t leaf, std::int32_t fallback) const {
     return verification::favourableInput(s_, leaf, fallback);
-  }
-
-  /// Under the favourable inputs a behavior other than the fallback is applicable and
-  /// accepted whatever the state iff it is always invocable, trusted and never throws.
-  [[nodiscard]] bool readyUnderFavourable(std::size_t leaf) const {
-    const auto& c = s_[leaf].contracts;
-    return c.alwaysInvocable && c.trusted && c.noThrow;
-  }
-
-  /// The favourable inputs of the given behaviors (conditions, verdict, fault; costs free).
-  z3::expr favourableInputs(const std::vector<std::int32_t>& leaves, std::int32_t fallback) {
-    std::vector<z3::expr> fix;
-    for (const auto leaf : leaves) {
-      const auto i = static_cast<std::size_t>(leaf);
-      fix.push_back(fixConditions(i, favourableInput(i, fallback)));
-    }
-    return allOf(fix);
-  }
-
-  /// The favourable inputs of every behavior.
-  z3::expr minimalInputs(std::int32_t fallback) {
-    std::vector<std::int32_t> leaves;
-    for (std::size_t i = 0; i < s_.size(); ++i) {
-      if (isLeaf(i)) leaves.push_back(static_cast<std::int32_t>(i));
-    }
-    return favourableInputs(leaves, fallback);
   }
 
   /// A concrete candidate for the witness: nothing active (the state every run starts in),
@@ -550,35 +527,64 @@ class Encoding {
     return ce;
   }
 
-  /// Parts for the shadow check's lemmas (one per arbitrator below the root whose subtree holds
-  /// no behavior that is ready under the favourable inputs): with the favourable inputs on
-  /// its behavior options and no arbitrator option applicable and accepted, the arbitrator is
-  /// not applicable and accepted either. Unsat for an arbitrator and all arbitrators below it
-  /// means, by induction from the leaves, that under the favourable inputs its subtree never
-  /// offers a candidate, in any state.
-  std::vector<Named> inertUnderFavourable(std::int32_t fallback) {
-    std::vector<char> ready(s_.size(), 0);
-    for (std::size_t i = s_.size(); i-- > 0;) {  // reverse pre-order: options before their arbitrator
-      ready[i] = isLeaf(i) ? (readyUnderFavourable(i) || static_cast<std::int32_t>(i) == fallback) : 0;
-      for (const auto c : s_[i].children) ready[i] = ready[i] || ready[static_cast<std::size_t>(c)];
+  /// Equalities fixing the state before the tick (the inputs and the time stay free): whether
+  /// the root is in control, and the active option and `since` of every arbitrator that has
+  /// one. Inv (asserted with the step) then makes every other arbitrator inactive, so this is
+  /// linear in the depth of the path, not in the graph.
+  z3::expr fixState(const arb::GraphState& state) {
+    std::vector<z3::expr> f{rootInControl == ctx_.bool_val(state.rootInControl)};
+    for (std::size_t i = 0; i < s_.size(); ++i) {
+      const auto k = state.activeOption[i];
+      if (k < 0 || !nodes_[i].since) continue;
+      f.push_back(nodes_[i].act[static_cast<std::size_t>(k)]);
+      f.push_back(*nodes_[i].since == realOf(ctx_, state.activeSince[i]));
     }
-    std::vector<Named> v;
-    for (std::size_t i = 1; i < s_.size(); ++i) {
-      if (isLeaf(i) || ready[i]) continue;
-      std::vector<std::int32_t> leaves;
-      std::vector<z3::expr> premise;
-      for (const auto c : s_[i].children) {
-        if (isLeaf(static_cast<std::size_t>(c))) {
-          leaves.push_back(c);
-        } else {
-          premise.push_back(!offers(c));
-        }
+    return allOf(f);
+  }
+
+  /// F is selected whatever the random arbitrators on the way to it draw (section 11): there
+  /// each must hold F's branch, or have it as its only candidate. Elsewhere the draws cannot
+  /// change whether F is selected (a random arbitrator's acceptance does not depend on them).
+  z3::expr selectedForEveryDraw(std::int32_t fallback) {
+    std::vector<z3::expr> path{*nodes_[0].onNew};
+    for (std::int32_t c = fallback; s_[static_cast<std::size_t>(c)].parent >= 0; c = s_[static_cast<std::size_t>(c)].parent) {
+      const auto a = static_cast<std::size_t>(s_[static_cast<std::size_t>(c)].parent);
+      const auto k = static_cast<std::size_t>(s_[static_cast<std::size_t>(c)].indexInParent);
+      const auto& n = nodes_[a];
+      if (s_[a].kind != arb::NodeKind::Random) {
+        path.push_back(n.sel[k]);
+        continue;
       }
-      premise.push_back(favourableInputs(leaves, fallback));
-      v.push_back({allOf(premise) && offers(static_cast<std::int32_t>(i)),
-                   "'" + s_[i].name + "' offers a candidate under the favourable inputs", static_cast<std::int32_t>(i)});
+      std::vector<z3::expr> others;
+      for (std::size_t j = 0; j < n.cand.size(); ++j) {
+        if (j != k) others.push_back(n.cand[j]);
+      }
+      path.push_back(z3::ite(*n.heldOk, n.act[k], n.cand[k] && !anyOf(others)));
     }
-    return v;
+    return allOf(path);
+  }
+
+  /// Every assertion (step, Inv, and contracts if asked) owned by a node of the subtree of `top`.
+  std::vector<z3::expr> subtreeOf(std::int32_t top, bool withContracts) const {
+    if (byOwner_.empty()) indexByOwner();
+    std::vector<z3::expr> out;
+    const auto last = lastInSubtree(top);
+    for (auto o = static_cast<std::size_t>(top); o <= last; ++o) {
+      const auto& mine = byOwner_[o];
+      for (const auto k : mine.step) out.push_back(step[k]);
+      for (const auto k : mine.invariant) out.push_back(invariant[k]);
+      if (withContracts) {
+        for (const auto k : mine.contracts) out.push_back(contracts[k]);
+      }
+    }
+    return out;
+  }
+
+  /// The last node (pre-order) of the subtree of `top`.
+  [[nodiscard]] std::size_t lastInSubtree(std::int32_t top) const {
+    auto i = static_cast<std::size_t>(top);
+    while (!s_[i].children.empty()) i = static_cast<std::size_t>(s_[i].children.back());
+    return i;
   }
 
   /// "Applicable and accepted": what an option must be to be selected (I4).
@@ -1065,6 +1071,13 @@ class LocalScreen {
     return slice;
   }
 
+  /// Expressions of the large context, in the small one.
+  std::vector<z3::expr> moveAll(const std::vector<z3::expr>& items) {
+    std::vector<z3::expr> out;
+    for (const auto& e : items) out.push_back(move(e));
+    return out;
+  }
+
   /// Is `query` (of the large context) unsatisfiable together with `slice`?
   bool unsat(const std::vector<z3::expr>& slice, const z3::expr& query) {
     z3::solver local(small_, z3::solver::simple());
@@ -1082,29 +1095,6 @@ class LocalScreen {
   z3::context small_;
 };
 
-/// The arbitrators whose subtree offers no candidate under the favourable inputs: their own
-/// lemma (Encoding::inertUnderFavourable) and those of every arbitrator below them proven.
-std::vector<char> inertNodes(const arb::GraphStructure& s, const std::vector<Named>& lemmas,
-                             const std::vector<Named>& unproven) {
-  std::vector<char> proven(s.size(), 0);
-  for (const auto& l : lemmas) proven[static_cast<std::size_t>(l.node)] = 1;
-  for (const auto& l : unproven) proven[static_cast<std::size_t>(l.node)] = 0;
-  std::vector<char> inert(s.size(), 0);
-  for (std::size_t i = s.size(); i-- > 0;) {  // reverse pre-order: options first
-    if (s[i].kind == arb::NodeKind::Behavior) continue;
-    inert[i] = proven[i];
-    for (const auto c : s[i].children) {
-      if (s[static_cast<std::size_t>(c)].kind != arb::NodeKind::Behavior) inert[i] = inert[i] && inert[static_cast<std::size_t>(c)];
-    }
-  }
-  return inert;
-}
-
-z3::expr mkAnd(z3::context& ctx, const std::vector<z3::expr>& items) {
-  z3::expr_vector v(ctx);
-  for (const auto& e : items) v.push_back(e);
-  return items.empty() ? ctx.bool_val(true) : z3::mk_and(v);
-}
 
 /// A row screened locally: holds if nothing remains, else the full encoding decides the rest.
 void finish(Checker& checker, CheckResult& result, const Screened& screened, std::size_t idx) {
@@ -1114,6 +1104,103 @@ void finish(Checker& checker, CheckResult& result, const Screened& screened, std
     return;
   }
   checker.run(result, screened.remaining[idx]);
+}
+
+/// I2's "not shadowed" (docs/semantics.md, section 11), exact: the analysis of shadow.hpp
+/// decides every class of states. A shadowed class is confirmed on the encoding: from its state
+/// no inputs, at no time, select F (unsat; on the root's slice with the subtree of the option
+/// that is sure to decide, else on the whole encoding). Otherwise every class's witness inputs
+/// are run through the kernel (within a budget on large graphs).
+CheckResult checkNotShadowed(const ShadowAnalysis& a, Encoding& enc, LocalScreen& local, Checker& checker,
+                             const EncodingOptions& options, ShadowCheck& out) {
+  const auto& s = enc.s_;
+  const auto& v = a.verdict();
+  CheckResult r;
+  r.id = "I2";
+  out.classes = v.classes;
+  const auto fallback = v.fallback;
+  const auto name = "'" + s[static_cast<std::size_t>(fallback)].name + "'";
+  if (v.shadowed) {
+    const auto state = a.stateOf(v.at);
+    const z3::expr selected = enc.fixState(state) && enc.selectedForEveryDraw(fallback);
+    bool confirmed = false;
+    bool refuted = false;
+    std::string unknown;
+    if (options.localScreening && v.decidedBy >= 0 && s[0].kind == arb::NodeKind::Priority) {
+      auto slice = enc.sliceOf(0, options.assumeContracts, false);
+      const auto add = [&](std::int32_t top) {
+        const auto more = enc.subtreeOf(top, options.assumeContracts);
+        slice.insert(slice.end(), more.begin(), more.end());
+      };
+      add(v.decidedBy);
+      std::int32_t branch = fallback;
+      while (s[static_cast<std::size_t>(branch)].parent > 0) branch = s[static_cast<std::size_t>(branch)].parent;
+      if (branch != fallback) add(branch);
+      confirmed = local.unsat(local.moveAll(slice), selected);
+    }
+    if (!confirmed) {
+      z3::solver query = checker.preprocessingSolver();
+      for (const auto& e : checker.base) query.add(e);
+      query.add(selected);
+      const auto answer = query.check();
+      confirmed = answer == z3::unsat;
+      refuted = answer == z3::sat;
+      if (answer == z3::unknown) unknown = query.reason_unknown();
+    }
+    if (confirmed) {
+      r.verdict = CheckResult::Verdict::Violated;
+      r.detail = "the fallback is shadowed: " + v.why;
+      const auto tick = a.hostile(v.at);
+      Counterexample ce;
+      ce.state = state;
+      ce.inputs = tick.inputs;
+      ce.time = tick.time;
+      ce.randomPicks.assign(s.size(), -1);
+      ce.detail = r.detail;
+      r.counterexample = std::move(ce);
+      r.nodes.push_back(0);
+      if (v.decidedBy >= 0 && s[static_cast<std::size_t>(v.decidedBy)].kind != arb::NodeKind::Behavior) r.nodes.push_back(v.decidedBy);
+    } else {
+      r.verdict = CheckResult::Verdict::NotChecked;
+      r.detail = refuted ? "internal disagreement: the structural analysis finds no inputs that select " + name + " from " +
+                               a.describe(v.at) + ", the encoding finds some; please report this graph"
+                         : "the solver answered unknown: " + unknown;
+    }
+    out.verdict = r.verdict;
+    out.detail = r.detail;
+    return r;
+  }
+  // Not shadowed: a witness per class, run through the kernel. On large graphs (classes times
+  // nodes over the budget) the first classes in pre-order only; the verdict rests on the analysis.
+  constexpr std::size_t kBudget = 40'000'000;
+  const auto classes = stateClasses(s);
+  const std::size_t checkable = std::max<std::size_t>(1, std::min(classes.size(), kBudget / std::max<std::size_t>(1, s.size())));
+  arb::AbstractGraph kernel(buildReplayGraph(s), arb::abstractVerifier());
+  for (std::size_t k = 0; k < checkable; ++k) {
+    const auto w = a.witness(classes[k]);
+    bool selected = false;
+    if (w) {
+      kernel.restore(a.stateOf(classes[k]));
+      selected = kernel.tick(w->inputs, arb::Time{w->time}).leaf == fallback;
+    }
+    if (!selected) {
+      r.verdict = CheckResult::Verdict::NotChecked;
+      r.detail = "internal disagreement: the kernel does not select " + name + " with the witness inputs of " +
+                 a.describe(classes[k]) + "; please report this graph";
+      out.verdict = r.verdict;
+      out.detail = r.detail;
+      return r;
+    }
+    ++out.witnessesChecked;
+  }
+  r.verdict = CheckResult::Verdict::Holds;
+  r.detail = "not shadowed: some inputs select " + name + " from each of the " + std::to_string(classes.size()) +
+             " classes of states (nothing in control, or the path to one behavior in control); their inputs were run "
+             "through the kernel for " +
+             (out.witnessesChecked == classes.size() ? std::string("all of them") : std::to_string(out.witnessesChecked));
+  out.verdict = r.verdict;
+  out.detail = r.detail;
+  return r;
 }
 
 void addAll(z3::solver& solver, const std::vector<z3::expr>& items) {
@@ -1154,58 +1241,42 @@ VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptio
   };
 
   const auto fallback = fallbackOf(structure);
-  enum : std::size_t { kInv, kI1, kI2, kI3, kI4, kI5, kInert };
+  enum : std::size_t { kInv, kI1, kI2, kI3, kI4, kI5 };
   std::vector<std::vector<Named>> invariants{
       enc.violationsInv(), enc.violationsI1(), fallback >= 0 ? enc.violationsI2Reach(fallback) : std::vector<Named>{},
       enc.violationsI3(),  enc.violationsI4(), enc.violationsI5()};
   LocalScreen local(ctx, enc, options.assumeContracts);
   Screened screened{invariants, std::vector<double>(invariants.size(), 0.0), std::vector<char>(structure.size(), 0)};
-  if (options.localScreening) {
-    // The lemmas of the shadow check ride along with the invariants (Encoding::inertUnderFavourable).
-    invariants.push_back(fallback >= 0 ? enc.inertUnderFavourable(fallback) : std::vector<Named>{});
-    screened = local.screen(invariants, kI4);
-  }
+  if (options.localScreening) screened = local.screen(invariants, kI4);
   {
     auto& r = row("Inv", "structural invariant G1 is inductive");
     finish(checker, r, screened, kInv);
   }
   { auto& r = row("I1", "never no decision");
     finish(checker, r, screened, kI1); }
+  std::optional<ShadowAnalysis> shadow;
   {
     auto& r = row("I2", "fallback reachable and not shadowed");
     if (fallback < 0) {
       r.verdict = CheckResult::Verdict::Violated;
       r.detail = "the root has no fallback: it has no options";
+      report.shadow.verdict = CheckResult::Verdict::Violated;
+      report.shadow.detail = r.detail;
     } else {
-      finish(checker, r, screened, kI2);
-      if (r.verdict == CheckResult::Verdict::Holds) {
-        // Not shadowed: from every state satisfying Inv, the inputs most favourable to the
-        // fallback select it. First on the root's slice, with the lemmas proven during the
-        // screening; if that does not settle it, on the whole encoding.
-        const auto t1 = Clock::now();
-        const z3::expr shadowed = enc.minimalInputs(fallback) && !*enc.node(fallback).onNew;
-        bool settled = false;
-        if (options.localScreening) {
-          const auto inert = inertNodes(structure, invariants[kInert], screened.remaining[kInert]);
-          std::vector<std::int32_t> leaves;
-          std::vector<z3::expr> lemmas;
-          for (const auto c : structure[0].children) {
-            if (structure[static_cast<std::size_t>(c)].kind == arb::NodeKind::Behavior) {
-              leaves.push_back(c);
-            } else if (inert[static_cast<std::size_t>(c)]) {
-              lemmas.push_back(!enc.offers(c));
-            }
-          }
-          lemmas.push_back(enc.favourableInputs(leaves, fallback));
-          lemmas.push_back(!*enc.node(fallback).onNew);
-          settled = local.unsat(local.sliceOf(0, screened.i4Proven), mkAnd(ctx, lemmas));
-        }
-        r.seconds += since(t1);
-        if (!settled) {
-          const std::string name = structure[static_cast<std::size_t>(fallback)].name;
-          checker.run(r, {{shadowed, "with every other behavior as inactive as its contracts allow, the fallback '" + name +
-                                         "' is not selected: it is shadowed", 0}});
-        }
+      finish(checker, r, screened, kI2);  // reach: when all else fails, F is selected
+      const auto t1 = Clock::now();
+      shadow.emplace(structure, fallback);
+      CheckResult notShadowed = checkNotShadowed(*shadow, enc, local, checker, options, report.shadow);
+      report.shadow.seconds = since(t1);
+      r.seconds += report.shadow.seconds;
+      if (r.verdict == CheckResult::Verdict::Holds && notShadowed.verdict != CheckResult::Verdict::Holds) {
+        r.verdict = notShadowed.verdict;
+        r.detail = notShadowed.detail;
+        r.counterexample = std::move(notShadowed.counterexample);
+        r.nodes = std::move(notShadowed.nodes);
+      } else if (r.verdict == CheckResult::Verdict::Holds) {
+        r.detail = "reach: when every other option of the root fails, '" + structure[static_cast<std::size_t>(fallback)].name +
+                   "' is selected; " + report.shadow.detail;
       }
     }
   }
@@ -1229,8 +1300,25 @@ VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptio
         r.detail = "'" + name + "' can be selected in the first tick, every other behavior as inactive as its contracts "
                    "allow (with some draws of the random arbitrators, if any)";
       } else {
-        checker.run(r, {{*enc.node(fallback).onNew, "fallback selected"}}, true);
-        if (r.verdict == CheckResult::Verdict::Holds) r.detail = "'" + name + "' is selected in some tick";
+        // A state class from which F can be selected gives the tick, checked in the encoding;
+        // only if there is none, any state and inputs.
+        std::optional<Counterexample> tick;
+        for (const auto& c : stateClasses(structure)) {
+          if (const auto w = shadow->witness(c)) {
+            tick = Counterexample{};
+            tick->state = shadow->stateOf(c);
+            tick->inputs = w->inputs;
+            tick->time = w->time;
+            tick->randomPicks.assign(structure.size(), -1);
+            r.detail = "'" + name + "' can be selected from " + shadow->describe(c);
+            break;
+          }
+        }
+        if (tick) checker.run(r, {{enc.fix(*tick) && *enc.node(fallback).onNew, "fallback selected"}}, true);
+        if (r.verdict != CheckResult::Verdict::Holds) {
+          checker.run(r, {{*enc.node(fallback).onNew, "fallback selected"}}, true);
+          if (r.verdict == CheckResult::Verdict::Holds) r.detail = "'" + name + "' is selected in some tick";
+        }
       }
       if (r.verdict == CheckResult::Verdict::Violated) {
         r.detail = "no state satisfying Inv and no inputs allowed by the contracts select '" +
@@ -1273,7 +1361,13 @@ std::string exportSmtlib(const arb::GraphStructure& structure, const EncodingOpt
   const auto fallback = fallbackOf(structure);
   if (fallback >= 0) {
     query("I2", disjunction(ctx, enc.violationsI2Reach(fallback)));
-    query("I2-shadow", enc.minimalInputs(fallback) && !*enc.node(fallback).onNew);
+    // Not shadowed, per class of states (shadow.hpp): sat iff some inputs, at some time, select
+    // F from the class's state (every `since` 0), whatever the draws. Holds iff all are sat.
+    const ShadowAnalysis classes(structure, fallback);
+    for (const auto& c : stateClasses(structure)) {
+      query("I2-shadow:" + (c.leaf < 0 ? std::string("initial") : std::to_string(c.leaf)),
+            enc.fixState(classes.stateOf(c)) && enc.selectedForEveryDraw(fallback));
+    }
   }
   // I3-I5 are split per arbitrator (sound: the disjunction is satisfiable iff one part is);
   // the parts are named "<id>:<node index>" and the invariant holds iff every part is unsat.

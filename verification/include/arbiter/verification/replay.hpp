@@ -25,9 +25,11 @@ struct RuntimeViolation {
   std::string message;
 };
 
-/// Checks one kernel tick (from `before`, with `inputs`) against I1-I5 using its trace.
+/// Checks one kernel tick (from the state `before`) against I1-I5 using its trace. I2's "not
+/// shadowed" is a claim about the state: it is reported when F is not selected and no input
+/// could have selected it from `before` (the exact analysis of shadow.hpp).
 std::vector<RuntimeViolation> checkTick(const arb::GraphStructure& s, const arb::GraphState& before,
-                                        const arb::AbstractInputs& inputs, const arb::DecisionTrace& trace);
+                                        const arb::DecisionTrace& trace);
 
 struct ReplayTickResult {
   arb::DecisionTrace trace;

@@ -44,6 +44,9 @@ struct StateClass {
   friend bool operator==(const StateClass&, const StateClass&) = default;
 };
 
+/// Every class: the initial state first, then one per behavior in pre-order.
+std::vector<StateClass> stateClasses(const arb::GraphStructure& structure);
+
 /// One concrete tick: the inputs of every behavior and cost option, and the time.
 struct TickInputs {
   arb::AbstractInputs inputs;  ///< behaviors: conditions, verdict, fault; options of cost arbitrators: cost

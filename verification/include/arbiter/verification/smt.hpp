@@ -74,8 +74,19 @@ struct CheckResult {
   std::vector<std::int32_t> nodes;  ///< the nodes the violation concerns (its arbitrators), when violated
 };
 
+/// I2's "not shadowed" half (docs/semantics.md, section 11), decided per class of states: the
+/// initial state, and for every behavior the states with the path to it in control.
+struct ShadowCheck {
+  CheckResult::Verdict verdict = CheckResult::Verdict::NotChecked;
+  std::size_t classes = 0;           ///< classes decided
+  std::size_t witnessesChecked = 0;  ///< classes whose witness inputs were run through the kernel
+  double seconds = 0.0;
+  std::string detail;
+};
+
 struct VerifyReport {
   std::vector<CheckResult> results;
+  ShadowCheck shadow;
   double encodeSeconds = 0.0;
   std::size_t variables = 0;
   std::size_t assertions = 0;
