@@ -1,9 +1,12 @@
 #include "arbiter/verification/lint.hpp"
 
 #include "arbiter/arbitration/abstract.hpp"
+#include "arbiter/verification/shadow.hpp"
 
+#include <algorithm>
 #include <functional>
 #include <map>
+#include <optional>
 
 namespace arbiter::verification {
 
@@ -23,12 +26,12 @@ std::string missingContracts(const arb::Contracts& c) {
   return text;
 }
 
-std::int32_t nestedLastResort(const arb::GraphStructure& s, std::int32_t i) {
-  const auto& n = s[static_cast<std::size_t>(i)];
-  if (n.kind == arb::NodeKind::Behavior) return isLastResort(n) ? i : -1;
-  for (const auto c : n.children) {
-    const auto found = nestedLastResort(s, c);
-    if (found >= 0) return found;
+/// The first last resort in the subtree of `top` (pre-order), -1 if none.
+std::int32_t nestedLastResort(const arb::GraphStructure& s, std::int32_t top) {
+  auto last = static_cast<std::size_t>(top);
+  while (!s[last].children.empty()) last = static_cast<std::size_t>(s[last].children.back());
+  for (auto i = static_cast<std::size_t>(top); i <= last; ++i) {
+    if (isLastResort(s[i])) return static_cast<std::int32_t>(i);
   }
   return -1;
 }
@@ -100,8 +103,31 @@ std::vector<Finding> lint(const arb::GraphStructure& s) {
     }
   }
 
-  // L002 / L003 / L004: options that shadow what follows them in a priority arbitrator.
+  // L002: the fallback is shadowed, by the exact definition of the SMT engine (shadow.hpp):
+  // from some state no inputs select it. L008: only a NaN (or throwing) cost estimate keeps it
+  // reachable, i.e. it would be shadowed if every cost arbitrator declared finiteCost (C5).
   const auto fallback = fallbackOf(s);
+  if (fallback >= 0) {
+    const ShadowAnalysis analysis(s, fallback);
+    const auto& v = analysis.verdict();
+    if (v.shadowed) {
+      out.push_back({"L002", Severity::Error, v.decidedBy >= 0 ? v.decidedBy : fallback,
+                     "the fallback " + quoted(s[static_cast<std::size_t>(fallback)]) + " is shadowed: " + v.why});
+    } else if (std::any_of(s.begin(), s.end(), [](const arb::NodeInfo& n) { return n.kind == arb::NodeKind::Cost && !n.finiteCost; })) {
+      auto finite = s;
+      for (auto& n : finite) n.finiteCost = n.kind == arb::NodeKind::Cost;
+      const ShadowAnalysis strict(finite, fallback);
+      if (strict.verdict().shadowed) {
+        out.push_back({"L008", Severity::Warning, strict.verdict().decidedBy >= 0 ? strict.verdict().decidedBy : fallback,
+                       "the fallback " + quoted(s[static_cast<std::size_t>(fallback)]) +
+                           " is reachable only through a cost estimate that is NaN or throws: with finite costs (C5) " +
+                           strict.verdict().why});
+      }
+    }
+  }
+
+  // L003 / L004: options that hold off what follows them in a priority arbitrator.
+  std::optional<ShadowAnalysis> everyState;  // built on first use: L004 asks "sure in every state"
   for (std::size_t a = 0; a < s.size(); ++a) {
     const auto& n = s[a];
     if (n.kind != arb::NodeKind::Priority) continue;
@@ -111,24 +137,21 @@ std::vector<Finding> lint(const arb::GraphStructure& s) {
       const auto& o = s[static_cast<std::size_t>(c)];
       const bool isFallback = a == 0 && k + 1 == n.children.size() && c == fallback;
       if (shadowing >= 0) {
-        const auto& by = s[static_cast<std::size_t>(shadowing)];
-        if (isFallback) {
-          out.push_back({"L002", Severity::Error, c,
-                         "the fallback " + quoted(o) + " is shadowed by " + quoted(by) +
-                             ", a last resort before it: " + quoted(by) + " is always applicable and accepted" +
-                             (by.flags.interruptable() ? "" : " and, once active, held"),
-                         });
-        } else {
+        if (!isFallback) {
           out.push_back({"L004", Severity::Warning, c,
-                         "option " + quoted(o) + " of " + quoted(n) + " can never be selected: the last resort " +
-                             quoted(by) + " before it is always applicable and accepted"});
+                         "option " + quoted(o) + " of " + quoted(n) + " can never be selected: " +
+                             quoted(s[static_cast<std::size_t>(shadowing)]) +
+                             " before it is applicable and accepted in every tick, whatever the state and inputs"});
         }
         continue;
       }
-      if (isLastResort(o) && !(a == 0 && k + 1 == n.children.size())) {
-        shadowing = c;
-      } else if (a == 0 && o.kind == arb::NodeKind::Behavior && o.contracts.alwaysInvocable && !o.flags.interruptable() &&
-                 !isFallback) {
+      const bool lastOfRoot = a == 0 && k + 1 == n.children.size();
+      if (!lastOfRoot && (isLastResort(o) || o.kind != arb::NodeKind::Behavior)) {
+        if (!everyState) everyState.emplace(s, fallback);
+        if (everyState->sureInEveryState(c)) shadowing = c;
+      }
+      if (shadowing < 0 && a == 0 && o.kind == arb::NodeKind::Behavior && o.contracts.alwaysInvocable &&
+          !o.flags.interruptable() && !isFallback) {
         out.push_back({"L003", Severity::Warning, c,
                        "option " + quoted(o) + " of the root is always invocable and not interruptable: every option "
                        "after it, the fallback included, is reached only when its command fails"});

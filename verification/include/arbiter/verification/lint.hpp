@@ -25,10 +25,13 @@ struct Finding {
   std::string message;
 };
 
-/// Ids: L001 no last resort at the end of the root; L002 fallback shadowed by a last resort;
-/// L003 fallback behind an always-invocable non-interruptable option; L004 option that can
-/// never be selected; L005 one behavior instance in two places (live graphs); L006 duplicate
-/// names; L007 empty arbitrator.
+/// Ids: L001 no last resort at the end of the root; L002 the fallback is shadowed: from some
+/// state no inputs select it (the exact definition of shadow.hpp, shared with the SMT engine);
+/// L003 fallback behind an always-invocable non-interruptable option; L004 option of a priority
+/// arbitrator behind one that is sure to decide in every state; L005 one behavior instance in
+/// two places (live graphs); L006 duplicate names; L007 empty arbitrator; L008 the fallback is
+/// reachable only through a NaN or throwing cost estimate (shadowed if the costs were finite).
+/// Linear in the graph.
 std::vector<Finding> lint(const arb::GraphStructure& structure);
 
 /// Lints a live graph: L005 when a node instance appears twice, else lint(describe(root)).
