@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -104,6 +105,41 @@ TEST(Cli, ExportFormats) {
   EXPECT_NE(dot.out.find("style=dashed"), std::string::npos);
   const auto smt = cli("export --format smtlib " + graph);
   EXPECT_NE(smt.out.find("(check-sat)"), std::string::npos);
+}
+
+bool haveSpin() { return std::system("command -v spin > /dev/null 2>&1 && command -v cc > /dev/null 2>&1") == 0; }
+
+// Bug: `--engine spin` said "all invariants hold" (exit 0) without checking I2's "not shadowed".
+TEST(Cli, SpinAloneNeverSaysAllHold) {
+  if (!haveSpin()) GTEST_SKIP() << "spin or a C compiler is not installed";
+  const auto r = cli("verify --engine spin --out " + scratch().string() + " " + (kGraphs / "paper-experiment.json").string());
+  EXPECT_EQ(r.exit, 1) << r.out;
+  EXPECT_EQ(r.out.find("all invariants hold"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("not checked: I2 (not shadowed)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("NOT ESTABLISHED"), std::string::npos) << r.out;
+  const auto all = cli("verify --engine all --out " + scratch().string() + " " + (kGraphs / "paper-experiment.json").string());
+  EXPECT_EQ(all.exit, 0) << all.out;  // the SMT engine decides what SPIN does not
+  EXPECT_NE(all.out.find("all invariants hold"), std::string::npos) << all.out;
+}
+
+// Bug: more than 250 nodes (even with two behaviors) made `--engine spin` exit 3.
+TEST(Cli, SpinOnLargeOrDeepGraphs) {
+  const auto file = scratch() / "deep.json";
+  std::string text = R"({"name": "Leaf", "kind": "behavior", "contracts": ["alwaysInvocable", "trusted", "noThrow"]})";
+  for (int k = 0; k < 260; ++k) {
+    text = R"({"name": "L)" + std::to_string(k) + R"(", "kind": "priority", "options": [)" + text + "]}";
+  }
+  std::ofstream(file) << R"({"format": "arbiter-graph", "version": 1, "root": {"name": "Root", "kind": "priority", "options": [)"
+                      << text << R"(, {"name": "SafeStop", "kind": "behavior", "contracts": ["alwaysInvocable", "trusted", "noThrow"]}]}})";
+  const auto forced = cli("verify --engine spin --monolithic " + file.string());
+  EXPECT_EQ(forced.exit, 2) << forced.out;
+  EXPECT_NE(forced.out.find("--compositional"), std::string::npos) << forced.out;
+  EXPECT_NE(forced.out.find("--engine smt"), std::string::npos) << forced.out;
+  if (!haveSpin()) GTEST_SKIP() << "spin or a C compiler is not installed";
+  const auto r = cli("verify --engine spin --out " + scratch().string() + " " + file.string());
+  EXPECT_NE(r.exit, 3) << r.out;
+  EXPECT_NE(r.out.find("compositional (one model per arbitrator)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(same as L"), std::string::npos) << r.out;  // the levels' identical models run once
 }
 
 }  // namespace

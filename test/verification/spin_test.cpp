@@ -11,6 +11,7 @@
 #include "arbiter/examples/paper_graphs.hpp"
 #include "arbiter/verification/promela.hpp"
 #include "arbiter/verification/replay.hpp"
+#include "graph_text.hpp"
 
 namespace arbiter::verification {
 namespace {
@@ -266,6 +267,94 @@ TEST(SpinCompositional, IsolatedOptionsKeepFlagsAndGuaranteedContracts) {
   EXPECT_TRUE(root[1].flags.interruptable());
   EXPECT_FALSE(root[1].contracts.alwaysInvocable);  // AvoidCollisionInLastResort guarantees nothing
   EXPECT_THROW(isolateArbitrator(s, static_cast<std::int32_t>(s.size() - 1)), std::invalid_argument);
+}
+
+// Bug: SPIN reported "holds" for I2 on graphs whose fallback is shadowed. It checks runs from the
+// initial state; "not shadowed" asks, for every state satisfying Inv, for *some* inputs: no LTL
+// property over runs says that. SPIN must say "not checked" (or, when no run ever selects the
+// fallback, that it is violated), never "holds".
+TEST_F(Spin, NeverClaimsNotShadowed) {
+  for (const char* text : {"P(A, S(Enter, P(X, LR!)), F!)", "P(a1, a2, a3, a4, a5, a6, a7, a8, P(s1, LR!), F!)"}) {
+    SCOPED_TRACE(text);
+    const auto s = arbiter::test::graph(text);
+    const bool small = std::string(text).size() < 40;
+    for (const bool compositional : {false, true}) {
+      if (!compositional && !small) continue;
+      const auto v = verifyWithSpin(s, compositional, {workDir(std::string("claims-") + (compositional ? "c" : "m")), 120, 18});
+      EXPECT_NE(v.notShadowed, SpinClaim::Holds);
+      bool listed = false;
+      for (const auto& c : v.notChecked) listed = listed || c.invariant == "I2";
+      EXPECT_EQ(listed, v.notShadowed == SpinClaim::NotChecked);
+      if (compositional) {
+        // A run of the root's model with free options is no run of the graph: no witness there.
+        for (const auto& m : v.models) {
+          for (const auto& r : m.results) EXPECT_FALSE(r.expectViolation) << m.name << " " << r.property;
+        }
+      }
+    }
+  }
+}
+
+TEST_F(Spin, ASearchCutShortIsBoundedNotHolds) {
+  SpinOptions o{workDir("bounded"), 120, 18};
+  o.maxDepth = 3;
+  const auto v = verifyWithSpin(experiment(), false, o);
+  bool bounded = false;
+  for (const auto& r : v.models[0].results) {
+    if (r.expectViolation) continue;
+    EXPECT_FALSE(r.passed && !r.violated && r.bounded) << r.property;
+    bounded = bounded || r.bounded;
+  }
+  EXPECT_TRUE(bounded);
+  EXPECT_FALSE(v.allPassed());
+}
+
+TEST(SpinLimits, WholeGraphModelsTooLargeOrTooDeepAreNamed) {
+  // SPIN nests one Promela inline per level of the graph and accepts only a few levels; the
+  // model's node indices are bytes. Both are checked before SPIN runs, with what to do instead.
+  std::string deep = "F!";
+  for (int k = 0; k < 12; ++k) deep = "P(b" + std::to_string(k) + ", " + deep + ")";
+  const auto s = arbiter::test::graph("P(A, " + deep + ", SafeStop!)");
+  EXPECT_NE(spinLimitProblem(s, false).find("--compositional"), std::string::npos) << spinLimitProblem(s, false);
+  EXPECT_EQ(spinLimitProblem(s, true), "");
+  EXPECT_EQ(spinLimitProblem(experiment(), false), "");
+  std::string wide = "P(";
+  for (int k = 0; k < 260; ++k) wide += "b" + std::to_string(k) + ", ";
+  wide += "F!)";
+  const auto w = arbiter::test::graph(wide);
+  EXPECT_NE(spinLimitProblem(w, true).find("--engine smt"), std::string::npos) << spinLimitProblem(w, true);
+}
+
+// Bug: an arbitrator whose options all never commit was given neverCommits in its
+// compositional model, but its commitment is "some option applicable" (A2), which includes
+// invocable options: the kernel says it commits.
+TEST(SpinCompositional, GuaranteedContractsHoldInTheKernel) {
+  const auto s = arbiter::test::graph("P:Root(P:Inner(B1{never}, B2{never}), F!)");
+  const auto inner = arbiter::test::nodeNamed(s, "Inner");
+  EXPECT_FALSE(guaranteedContracts(s, inner).neverCommits);
+  arb::AbstractGraph g(arb::buildAbstract(s), arb::abstractVerifier());
+  auto state = initialState(s);
+  state.rootInControl = true;
+  state.activeOption[0] = 0;
+  state.activeOption[static_cast<std::size_t>(inner)] = 0;
+  g.restore(state);
+  arb::AbstractInputs in;
+  in.nodes.resize(s.size());
+  in.nodes[2].invocation = true;
+  g.tick(in, arb::Time{1.0});
+  EXPECT_EQ(g.trace().nodes[static_cast<std::size_t>(inner)].commitment, arb::Truth::True);
+}
+
+TEST_F(Spin, IdenticalCompositionalModelsRunOnce) {
+  std::string deep = "LR!";
+  for (int k = 0; k < 40; ++k) deep = "P(b" + std::to_string(k) + ", " + deep + ")";
+  const auto s = arbiter::test::graph("P(A, " + deep + ", SafeStop!)");
+  const auto v = verifyWithSpin(s, true, {workDir("identical"), 120, 18});
+  EXPECT_EQ(v.models.size(), 41u);  // the root and the 40 levels
+  std::size_t ran = 0;
+  for (const auto& m : v.models) ran += m.sameAs < 0 ? 1 : 0;
+  EXPECT_LE(ran, 4u);
+  EXPECT_TRUE(v.allPassed());
 }
 
 }  // namespace

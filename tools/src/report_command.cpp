@@ -4,6 +4,7 @@
 // kernel, and writes one Markdown file that says, claim by claim, what holds, by which
 // evidence, under which assumptions, with a picture of the graph.
 
+#include "arbiter/tools/progress.hpp"
 #include "arbiter/tools/subcommand.hpp"
 
 #if defined(ARBITER_HAVE_VERIFICATION) && defined(ARBITER_HAVE_PROPERTIES)
@@ -107,10 +108,14 @@ SpinSummary runSpinLayer(const arb::GraphStructure& s, const fs::path& out, cons
   SpinSummary summary;
   std::size_t behaviors = 0;
   for (const auto& n : s) behaviors += n.kind == arb::NodeKind::Behavior ? 1 : 0;
-  const bool compositional = composition < 0 ? behaviors > ver::kMonolithicBehaviorLimit : composition == 1;
+  const bool compositional = composition < 0 ? behaviors > ver::kMonolithicBehaviorLimit || !ver::spinLimitProblem(s, false).empty()
+                                             : composition == 1;
   ver::SpinVerification result;
   try {
-    result = ver::verifyWithSpin(s, compositional, {(out / (stem + ".spin")).string(), 300, 20});
+    tools::Progress progress("arbiter report: SPIN:");
+    ver::SpinOptions options{(out / (stem + ".spin")).string(), 300, 20};
+    options.progress = progress.callback();
+    result = ver::verifyWithSpin(s, compositional, options);
   } catch (const std::exception& e) {
     summary.error = e.what();
     return summary;
@@ -126,6 +131,8 @@ SpinSummary runSpinLayer(const arb::GraphStructure& s, const fs::path& out, cons
   std::map<std::string, Tally> tally;
   for (const auto& m : result.models) {
     for (const auto& r : m.results) {
+      // The witness run is no part of a claim; only its absence is (no run selects F).
+      if (r.expectViolation && r.passed) continue;
       auto& t = tally[r.invariant];
       ++t.properties;
       t.transitions += r.transitions;
@@ -160,6 +167,12 @@ SpinSummary runSpinLayer(const arb::GraphStructure& s, const fs::path& out, cons
                                         ", " + std::to_string(t.transitions) + " transitions" +
                                         (compositional ? ", compositional" : "") + ")"
                                   : "**fails**: " + t.failure;
+  }
+  // SPIN checks I2 on runs ("when all else fails"); "not shadowed" is a claim about every state.
+  if (summary.byClaim.count("I2")) {
+    summary.byClaim["I2"] = "when all else fails: " + summary.byClaim["I2"] + "; not shadowed: " +
+                            (result.notShadowed == ver::SpinClaim::Violated ? "**fails** (no run selects the fallback)"
+                                                                            : "not checked by SPIN (a claim about every state)");
   }
   return summary;
 }

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "arbiter/tools/progress.hpp"
 #include "arbiter/tools/subcommand.hpp"
 #include "arbiter/verification/format.hpp"
 #include "arbiter/verification/lint.hpp"
@@ -35,7 +36,9 @@ constexpr const char* kUsage =
     "       that the fallback can be selected (I2-witness).\n"
     "  spin checks every run of the Promela model with SPIN (multi-tick: a committed behavior\n"
     "       stays, a sequence only moves forward, SafeStop is held while all else fails);\n"
-    "       compositionally (one model per arbitrator) for graphs of more than 8 behaviors.\n"
+    "       compositionally (one model per arbitrator) for graphs of more than 8 behaviors,\n"
+    "       more than 250 nodes or more than 6 levels. SPIN does not check I2's 'not shadowed'\n"
+    "       (it is a claim about every state, not about runs): alone it never says all hold.\n"
     "  all  both, in one table; an invariant on which they disagree is an error.\n"
     "I6 (lifecycle) is a runtime property (unit tests and RapidCheck properties back it).\n"
     "A violated invariant gets a counterexample, written to DIR (default: the current\n"
@@ -47,7 +50,8 @@ constexpr const char* kUsage =
     "  --json           print the report as JSON (smt engine)\n"
     "  --out DIR        where counterexample files (and SPIN's work folder) go\n"
     "  --no-shrink      keep SMT counterexamples as the solver found them\n\n"
-    "exit: 0 every invariant holds, 1 a violation, a lint error or a disagreement, 2 bad input\n";
+    "exit: 0 every invariant holds, 1 a violation, a lint error, a disagreement or a claim the\n"
+    "engine did not establish, 2 bad input (or a graph SPIN's model cannot take)\n";
 
 std::string seconds(double s) {
   std::ostringstream out;
@@ -61,14 +65,24 @@ int runSpinEngine(const std::string& graphPath, const arbiter::arbitration::Grap
                   const ver::VerifyReport* smt) {
   std::size_t behaviors = 0;
   for (const auto& n : structure) behaviors += n.kind == arbiter::arbitration::NodeKind::Behavior ? 1 : 0;
-  const bool compositional = composition < 0 ? behaviors > ver::kMonolithicBehaviorLimit : composition == 1;
+  // By default the whole graph in one model when it is small and SPIN can take it.
+  const bool compositional = composition < 0 ? behaviors > ver::kMonolithicBehaviorLimit ||
+                                                   !ver::spinLimitProblem(structure, false).empty()
+                                             : composition == 1;
+  if (const auto problem = ver::spinLimitProblem(structure, compositional); !problem.empty()) {
+    std::cerr << "arbiter verify: " << graphPath << ": " << problem << '\n';
+    return tools::kExitBadInput;
+  }
   const std::string stem = std::filesystem::path(graphPath).stem().string();
   std::error_code ec;
   std::filesystem::create_directories(outDir, ec);
   const auto work = (std::filesystem::path(outDir) / (stem + ".spin")).string();
   ver::SpinVerification result;
   try {
-    result = ver::verifyWithSpin(structure, compositional, {work, 300, 20});
+    tools::Progress progress("arbiter verify --engine spin:");
+    ver::SpinOptions options{work, 300, 20};
+    options.progress = progress.callback();
+    result = ver::verifyWithSpin(structure, compositional, options);
   } catch (const std::exception& e) {
     std::cerr << "arbiter verify: SPIN could not run: " << e.what() << '\n';
     return tools::kExitInternalError;
@@ -82,12 +96,15 @@ int runSpinEngine(const std::string& graphPath, const arbiter::arbitration::Grap
             << ", work folder " << work << "\n\n";
   std::cout << std::left << std::setw(28) << "model" << std::setw(34) << "property" << std::setw(11) << "verdict"
             << std::setw(9) << "states" << std::setw(13) << "transitions" << std::setw(12) << "time" << "counterexample\n";
-  std::map<std::string, bool> spinHolds;  // invariant -> every property of it passed
+  std::map<std::string, bool> spinHolds;  // invariant -> every property of it passed (run properties only)
   bool allPassed = true;
   for (const auto& m : result.models) {
     for (const auto& r : m.results) {
-      std::string verdict = !r.error.empty() ? "error" : r.passed ? (r.expectViolation ? "found" : "holds")
-                                                                   : (r.expectViolation ? "NOT FOUND" : "VIOLATED");
+      std::string verdict = !r.error.empty()                    ? "error"
+                            : r.passed                           ? (r.expectViolation ? "found" : "holds")
+                            : r.bounded && !r.violated           ? "bounded"
+                            : r.expectViolation                  ? "NOT FOUND"
+                                                                 : "VIOLATED";
       std::string file = "-";
       if (!r.trail.empty() && !r.passed) {
         try {
@@ -98,16 +115,27 @@ int runSpinEngine(const std::string& graphPath, const arbiter::arbitration::Grap
           file = std::string("(no replay: ") + e.what() + ")";
         }
       }
+      const std::string time = m.sameAs >= 0 ? "(same as " + result.models[static_cast<std::size_t>(m.sameAs)].name + ")"
+                               : r.checkedTogether ? "(with all)"
+                                                   : seconds(r.seconds);
       std::cout << std::left << std::setw(28) << m.name << std::setw(34) << r.property << std::setw(11) << verdict
-                << std::setw(9) << r.states << std::setw(13) << r.transitions << std::setw(12)
-                << (r.checkedTogether ? "(with all)" : seconds(r.seconds)) << file << '\n';
+                << std::setw(9) << r.states << std::setw(13) << r.transitions << std::setw(12) << time << file << '\n';
       if (!r.error.empty()) std::cout << "  " << r.error << '\n';
+      if (r.bounded) std::cout << "  the search reached pan's depth limit: a bounded check, not a proof\n";
       allPassed = allPassed && r.passed;
+      // The witness is not part of I2's claim over runs; it only counts when it is not found.
+      if (r.expectViolation) continue;
       auto [it, inserted] = spinHolds.try_emplace(r.invariant, true);
       it->second = it->second && r.passed;
     }
   }
   std::cout << "\nSPIN total " << seconds(result.seconds) << '\n';
+  std::cout << "I2 not shadowed: "
+            << (result.notShadowed == ver::SpinClaim::Violated
+                    ? "VIOLATED: no run selects the fallback, so from the initial state no inputs do"
+                    : "not checked by SPIN")
+            << '\n';
+  for (const auto& c : result.notChecked) std::cout << "  not checked: " << c.invariant << " (" << c.claim << "): " << c.reason << '\n';
   bool agree = true;
   bool smtOnly = false;   // the SMT proof finds a violation SPIN does not
   bool spinOnly = false;  // the other way round: never for a monolithic model (Engines.* test)
@@ -117,8 +145,12 @@ int runSpinEngine(const std::string& graphPath, const arbiter::arbitration::Grap
     for (const char* id : {"I1", "I2", "I3", "I4", "I5"}) {
       bool smtHolds = true;
       bool known = false;
+      if (std::string(id) == "I2") {
+        known = true;  // SPIN checks I2's reach (every run); the shadow half is the SMT engine's
+        smtHolds = smt->i2Reach == ver::CheckResult::Verdict::Holds;
+      }
       for (const auto& r : smt->results) {
-        if (r.id == id || (std::string(id) == "I2" && r.id == "I2-witness")) {
+        if (r.id == id && std::string(id) != "I2") {
           known = true;
           smtHolds = smtHolds && r.verdict == ver::CheckResult::Verdict::Holds;
         }
@@ -128,9 +160,20 @@ int runSpinEngine(const std::string& graphPath, const arbiter::arbitration::Grap
       const bool same = smtHolds == s->second;
       agree = agree && same;
       if (!same) (smtHolds ? spinOnly : smtOnly) = true;
-      std::cout << std::left << std::setw(11) << id << std::setw(10) << (smtHolds ? "holds" : "violated") << std::setw(10)
-                << (s->second ? "holds" : "violated")
+      std::cout << std::left << std::setw(11) << (std::string(id) == "I2" ? "I2 reach" : id) << std::setw(10)
+                << (smtHolds ? "holds" : "violated") << std::setw(10) << (s->second ? "holds" : "violated")
                 << (same ? "agree" : smtHolds ? "DISAGREE (spin only)" : "DISAGREE (smt only)") << '\n';
+    }
+    const bool smtShadow = smt->shadow.verdict == ver::CheckResult::Verdict::Holds;
+    const bool spinShadowViolated = result.notShadowed == ver::SpinClaim::Violated;
+    std::cout << std::left << std::setw(11) << "I2 shadow" << std::setw(10)
+              << (smtShadow ? "holds" : smt->shadow.verdict == ver::CheckResult::Verdict::Violated ? "violated" : "unknown")
+              << std::setw(10) << (spinShadowViolated ? "violated" : "-") << (spinShadowViolated && smtShadow ? "DISAGREE (spin only)"
+                                                                               : "only the SMT engine decides it")
+              << '\n';
+    if (spinShadowViolated && smtShadow) {
+      agree = false;
+      spinOnly = true;
     }
     if (smtOnly) {
       std::cout << "\nsmt only: the SMT proof checks every state satisfying Inv, SPIN the runs from the initial state;\n"
@@ -141,8 +184,18 @@ int runSpinEngine(const std::string& graphPath, const arbiter::arbitration::Grap
                    "graph (try --monolithic; docs/verification.md, 'Compositional checking')\n";
     }
   }
-  const bool ok = allPassed && agree && !ver::hasErrors(findings) && (!smt || smt->allHold());
-  std::cout << '\n' << (ok ? "all invariants hold" : "verification FAILED") << '\n';
+  // Only what was established counts: alone, SPIN leaves I2's "not shadowed" unchecked.
+  const bool established = smt ? smt->allHold() && smt->shadow.verdict == ver::CheckResult::Verdict::Holds
+                               : result.notChecked.empty();
+  const bool ok = allPassed && agree && !ver::hasErrors(findings) && established && result.notShadowed != ver::SpinClaim::Violated;
+  const bool violated = !allPassed || !agree || ver::hasErrors(findings) || (smt && !smt->allHold()) ||
+                        result.notShadowed == ver::SpinClaim::Violated;
+  std::cout << '\n'
+            << (ok ? "all invariants hold"
+                   : violated ? "verification FAILED"
+                              : "NOT ESTABLISHED: every property SPIN checked holds, but not every invariant was checked "
+                                "(see 'not checked' above; --engine smt or all decides them)")
+            << '\n';
   return ok ? tools::kExitOk : tools::kExitCheckFailed;
 }
 

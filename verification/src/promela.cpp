@@ -435,7 +435,9 @@ class Generator {
         addProperty("I2_fallback_when_all_else_fails", "I2",
                     "when every other option of the root is not applicable or fails, the fallback '" +
                         at(fallback).name + "' is selected in that tick");
-        if (fallbackIsLeaf) {
+        // A run of a compositional model (free options) is no run of the graph: a witness
+        // there would prove nothing, so only the whole graph's model looks for one.
+        if (fallbackIsLeaf && !o_.freeOptions) {
           addProperty("I2_fallback_reachable", "I2",
                       "witness: some run selects '" + at(fallback).name + "' (SPIN must find a violation of [] winner != it)",
                       true);
@@ -602,8 +604,6 @@ arb::Contracts guaranteedContracts(const arb::GraphStructure& s, std::int32_t no
   } else {
     for (auto k : n.children) c.alwaysInvocable = c.alwaysInvocable || guaranteedContracts(s, k).alwaysInvocable;
   }
-  c.neverCommits = std::all_of(n.children.begin(), n.children.end(),
-                               [&](std::int32_t k) { return guaranteedContracts(s, k).neverCommits; });
   return c;
 }
 
@@ -637,9 +637,37 @@ arb::GraphStructure isolateArbitrator(const arb::GraphStructure& s, std::int32_t
   return out;
 }
 
+std::string spinLimitProblem(const arb::GraphStructure& s, bool compositional) {
+  if (compositional) {
+    for (const auto& n : s) {
+      if (n.kind != arb::NodeKind::Behavior && n.children.size() + 1 > kPromelaMaxNodes) {
+        return "the arbitrator '" + n.name + "' has " + std::to_string(n.children.size()) +
+               " options; SPIN's model of one arbitrator takes at most " + std::to_string(kPromelaMaxNodes - 1) +
+               " (node indices are bytes): check this graph with --engine smt";
+      }
+    }
+    return "";
+  }
+  std::int32_t depth = 0;
+  for (const auto& n : s) depth = std::max(depth, n.depth);
+  if (s.size() > kPromelaMaxNodes) {
+    return "the graph has " + std::to_string(s.size()) + " nodes; SPIN's model of the whole graph takes at most " +
+           std::to_string(kPromelaMaxNodes) + " (node indices are bytes): use --compositional (one model per arbitrator) "
+           "or --engine smt";
+  }
+  if (depth > kPromelaMaxDepth) {
+    return "the graph is " + std::to_string(depth) + " levels deep; SPIN's model of the whole graph nests one Promela "
+           "inline per level and SPIN accepts " + std::to_string(kPromelaMaxDepth) +
+           ": use --compositional (one model per arbitrator) or --engine smt";
+  }
+  return "";
+}
+
 PromelaModel toPromela(const arb::GraphStructure& structure, const PromelaOptions& options) {
   arb::validateStructure(structure);
-  if (structure.size() > 250) throw std::invalid_argument("promela: graphs of more than 250 nodes are not supported");
+  if (const auto problem = spinLimitProblem(structure, false); !problem.empty()) {
+    throw std::invalid_argument("promela: " + problem);
+  }
   return Generator(structure, options).run();
 }
 

@@ -1260,10 +1260,12 @@ VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptio
     if (fallback < 0) {
       r.verdict = CheckResult::Verdict::Violated;
       r.detail = "the root has no fallback: it has no options";
+      report.i2Reach = CheckResult::Verdict::Violated;
       report.shadow.verdict = CheckResult::Verdict::Violated;
       report.shadow.detail = r.detail;
     } else {
       finish(checker, r, screened, kI2);  // reach: when all else fails, F is selected
+      report.i2Reach = r.verdict;
       const auto t1 = Clock::now();
       shadow.emplace(structure, fallback);
       CheckResult notShadowed = checkNotShadowed(*shadow, enc, local, checker, options, report.shadow);

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <regex>
 #include <sstream>
@@ -58,7 +59,9 @@ SpinResult check(const PromelaModel& model, const PromelaProperty& p, const Spin
   r.expectViolation = p.expectViolation;
   fs::remove(fs::path(options.workDir) / "model.pml.trail");
   const auto start = std::chrono::steady_clock::now();
-  auto [code, out] = run(options.workDir, "./pan -a -N " + p.name + " -m1000000 -w" + std::to_string(options.hashBits),
+  if (options.progress) options.progress("pan: " + p.name);
+  auto [code, out] = run(options.workDir,
+                         "./pan -a -N " + p.name + " -m" + std::to_string(options.maxDepth) + " -w" + std::to_string(options.hashBits),
                          options.timeoutSeconds);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::smatch m;
@@ -78,7 +81,9 @@ SpinResult check(const PromelaModel& model, const PromelaProperty& p, const Spin
     if (tcode == 0) r.trail = parseModelOutput(trail, model.structure);
     fs::rename(fs::path(options.workDir) / "model.pml.trail", fs::path(options.workDir) / (p.name + ".trail"));
   }
-  r.passed = r.violated == r.expectViolation;
+  // The search was cut at the depth limit: what it did not see may violate the property.
+  r.bounded = out.find("max search depth too small") != std::string::npos;
+  r.passed = r.violated == r.expectViolation && !(r.bounded && !r.violated);
   return r;
 }
 
@@ -104,7 +109,7 @@ std::vector<SpinResult> runSpin(const PromelaModel& model, const SpinOptions& op
                                         [](const PromelaProperty& p) { return !p.expectViolation; });
   if (invariants > 1) {
     together = check(model, {"all_invariants", "", "", false}, options);
-    allHold = together.error.empty() && !together.violated;
+    allHold = together.error.empty() && !together.violated && !together.bounded;
   }
   for (const auto& p : model.properties) {
     if (allHold && !p.expectViolation) {
@@ -167,7 +172,11 @@ bool SpinVerification::allPassed() const {
 
 SpinVerification verifyWithSpin(const arb::GraphStructure& structure, bool compositional, const SpinOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  if (const auto problem = spinLimitProblem(structure, compositional); !problem.empty()) throw std::invalid_argument(problem);
   SpinVerification out;
+  std::map<std::string, std::int32_t> seen;  // the model's text with neutral names -> first model
+  std::size_t arbitrators = 0;
+  for (const auto& n : structure) arbitrators += n.kind != arb::NodeKind::Behavior ? 1 : 0;
   const auto check = [&](std::int32_t node, const arb::GraphStructure& s, const PromelaOptions& po, std::size_t size) {
     SpinModelReport report;
     report.node = node;
@@ -176,6 +185,27 @@ SpinVerification verifyWithSpin(const arb::GraphStructure& structure, bool compo
     report.compositional = po.freeOptions;
     report.structure = s;
     const auto model = toPromela(s, po);
+    if (po.freeOptions) {
+      // Arbitrators of the same shape (deep chains, repeated sub-graphs) give the same model
+      // up to names: SPIN runs once, the others take its results (trails are by node index).
+      auto neutral = s;
+      for (std::size_t i = 0; i < neutral.size(); ++i) neutral[i].name = "n" + std::to_string(i);
+      auto untitled = po;
+      untitled.title.clear();
+      const auto key = toPromela(neutral, untitled).text;
+      const auto [it, fresh] = seen.emplace(key, static_cast<std::int32_t>(out.models.size()));
+      if (!fresh) {
+        const auto& first = out.models[static_cast<std::size_t>(it->second)];
+        report.results = first.results;
+        report.sameAs = it->second;
+        out.models.push_back(std::move(report));
+        return;
+      }
+    }
+    if (options.progress) {
+      options.progress("SPIN model " + std::to_string(out.models.size() + 1) + "/" +
+                       std::to_string(po.freeOptions ? arbitrators : 1) + " '" + report.name + "'");
+    }
     SpinOptions o = options;
     o.workDir = (fs::path(options.workDir) / ("model-" + std::to_string(node))).string();
     const auto before = std::chrono::steady_clock::now();
@@ -198,6 +228,21 @@ SpinVerification verifyWithSpin(const arb::GraphStructure& structure, bool compo
             structure[i].children.size());
     }
     if (out.models.empty()) check(0, structure, PromelaOptions{}, structure.size());  // a lone behavior
+  }
+  // I2's "not shadowed" quantifies over every state satisfying Inv and asks for some inputs in
+  // each: SPIN establishes it for none. Only its failure shows: no run of the whole graph's
+  // model selects F, so from the initial state no inputs do.
+  out.notShadowed = SpinClaim::NotChecked;
+  for (const auto& m : out.models) {
+    for (const auto& r : m.results) {
+      if (r.expectViolation && r.error.empty() && !r.violated && !r.bounded) out.notShadowed = SpinClaim::Violated;
+    }
+  }
+  if (out.notShadowed == SpinClaim::NotChecked) {
+    out.notChecked.push_back({"I2", "not shadowed",
+                              "SPIN explores the runs from the initial state; \"not shadowed\" asks, for every state "
+                              "satisfying Inv, for some inputs that select the fallback, which no property of runs "
+                              "states (the SMT engine decides it: --engine smt or all)"});
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

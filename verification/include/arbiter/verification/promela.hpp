@@ -10,6 +10,7 @@
 // machine-readable line per tick, so a trail replays into a trace of the real kernel.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -60,8 +61,9 @@ struct PromelaModel {
 arbitration::GraphStructure isolateArbitrator(const arbitration::GraphStructure& structure, std::int32_t arbitrator);
 
 /// Contracts a sub-graph guarantees by its structure alone: always invocable if (priority,
-/// cost, random) some option is, or (sequence) its first step is; never commits if every
-/// option never commits (sequence: every step); no other contract is derived.
+/// cost, random) some option is, or (sequence) its first step is; no other contract is derived
+/// for an arbitrator (in particular never neverCommits: its commitment is "some option
+/// applicable", A2, which an invocable option makes true).
 arbitration::Contracts guaranteedContracts(const arbitration::GraphStructure& structure, std::int32_t node);
 
 /// Generates the model. Throws std::invalid_argument for an invalid structure.
@@ -109,12 +111,22 @@ struct SpinResult {
   /// Checked in one search with the other invariants (the claim `all_invariants` held); the
   /// figures are that search's.
   bool checkedTogether = false;
+  /// pan's search was cut short by its depth limit (-m): what it did not find may still be
+  /// there, so a property without a violation is "bounded", never "holds" (passed is false).
+  bool bounded = false;
 };
 
 struct SpinOptions {
+  SpinOptions() = default;
+  SpinOptions(std::string dir, int timeout = 300, int bits = 20)  // NOLINT: {dir, timeout, bits}
+      : workDir(std::move(dir)), timeoutSeconds(timeout), hashBits(bits) {}
+
   std::string workDir;       ///< where model.pml, pan and trails are written (created)
   int timeoutSeconds = 300;  ///< per pan run
   int hashBits = 20;         ///< pan -w
+  int maxDepth = 1000000;    ///< pan -m (steps of the search; a tick is a few)
+  /// Called with one line before each model and each pan run (for a progress display).
+  std::function<void(const std::string&)> progress;
 };
 
 /// Runs `spin -a`, compiles pan at -O0 and checks every property of the model; for a violation
@@ -143,16 +155,45 @@ struct SpinModelReport {
   arbitration::GraphStructure structure;  ///< the model's graph (the isolated arbitrator, compositional)
   double compileSeconds = 0.0;  ///< spin -a and the C compiler
   std::vector<SpinResult> results;
+  /// Compositional: the index in SpinVerification::models of an earlier model that is the same
+  /// Promela model up to names, whose results these are (SPIN ran once); -1 if SPIN ran here.
+  std::int32_t sameAs = -1;
+};
+
+/// What SPIN says about a claim as a whole.
+enum class SpinClaim : std::uint8_t { Holds, Violated, NotChecked };
+
+/// A claim of docs/semantics.md, section 11, that SPIN did not establish, and why.
+struct SpinNotChecked {
+  std::string invariant;  ///< "I2"
+  std::string claim;      ///< "not shadowed"
+  std::string reason;
 };
 
 struct SpinVerification {
   std::vector<SpinModelReport> models;
   double seconds = 0.0;
+  /// I2's "not shadowed": for every state satisfying Inv, some inputs select F. SPIN explores
+  /// runs from the initial state, and no LTL property of runs says "some inputs" per state: it
+  /// is never "holds". It is "violated" when no run of the whole graph's model ever selects F
+  /// (then from the initial state no inputs do), otherwise not checked.
+  SpinClaim notShadowed = SpinClaim::NotChecked;
+  std::vector<SpinNotChecked> notChecked;
+  /// Every property that SPIN checked passed (claims not checked are in notChecked).
   [[nodiscard]] bool allPassed() const;
 };
 
+/// Whether SPIN's model of the graph can be built: "" if it can, else what is wrong and what to
+/// do. The whole graph's model nests one Promela inline per level, and SPIN accepts only
+/// kPromelaMaxDepth levels; node indices are bytes (kPromelaMaxNodes). A compositional model
+/// has one arbitrator and its options.
+std::string spinLimitProblem(const arbitration::GraphStructure& structure, bool compositional);
+inline constexpr std::size_t kPromelaMaxNodes = 250;
+inline constexpr std::int32_t kPromelaMaxDepth = 6;
+
 /// Checks the graph with SPIN: compositionally (one model per arbitrator, options as free
 /// behaviors; docs/verification.md gives the argument) or as one model of the whole graph.
+/// Throws std::invalid_argument with spinLimitProblem's text when the model cannot be built.
 SpinVerification verifyWithSpin(const arbitration::GraphStructure& structure, bool compositional,
                                 const SpinOptions& options);
 
@@ -162,7 +203,8 @@ SpinVerification verifyWithSpin(const arbitration::GraphStructure& structure, bo
 /// empty or its cost choices cannot be realized.
 ReplayFile replayOfTrail(const arbitration::GraphStructure& modelStructure, const SpinResult& result);
 
-/// The default: compositional for graphs with more than this many behaviors.
+/// The default: compositional for graphs with more than this many behaviors (or whose whole
+/// model SPIN cannot take, spinLimitProblem).
 inline constexpr std::size_t kMonolithicBehaviorLimit = 8;
 
 }  // namespace arbiter::verification

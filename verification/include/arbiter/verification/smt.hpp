@@ -86,6 +86,7 @@ struct ShadowCheck {
 
 struct VerifyReport {
   std::vector<CheckResult> results;
+  CheckResult::Verdict i2Reach = CheckResult::Verdict::NotChecked;  ///< I2's first half alone (row I2 has both)
   ShadowCheck shadow;
   double encodeSeconds = 0.0;
   std::size_t variables = 0;
