@@ -12,6 +12,7 @@ foreach(module IN LISTS ARBITER_MODULES)
     target_compile_definitions(arbiter PRIVATE ARBITER_HAVE_${upper}=1)
   endif()
 endforeach()
+target_compile_definitions(arbiter PRIVATE ARBITER_VERSION="${PROJECT_VERSION}")
 arbiter_warnings(arbiter)
 install(TARGETS arbiter RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

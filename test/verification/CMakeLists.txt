@@ -10,7 +10,7 @@ add_executable(arbiter_verification_cli ${PROJECT_SOURCE_DIR}/tools/src/main.cpp
   ${PROJECT_SOURCE_DIR}/tools/src/replay_command.cpp ${PROJECT_SOURCE_DIR}/tools/src/lint_command.cpp)
 target_include_directories(arbiter_verification_cli PRIVATE ${PROJECT_SOURCE_DIR}/tools/include)
 target_link_libraries(arbiter_verification_cli PRIVATE arbiter::verification arbiter::examples)
-target_compile_definitions(arbiter_verification_cli PRIVATE ARBITER_HAVE_VERIFICATION=1)
+target_compile_definitions(arbiter_verification_cli PRIVATE ARBITER_HAVE_VERIFICATION=1 ARBITER_VERSION="${PROJECT_VERSION}")
 set_target_properties(arbiter_verification_cli PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/test-bin)
 arbiter_warnings(arbiter_verification_cli)
 arbiter_test(verification_cli_tests SOURCES cli_test.cpp LIBRARIES arbiter::verification)

@@ -143,3 +143,31 @@ TEST(Cli, SpinOnLargeOrDeepGraphs) {
 }
 
 }  // namespace
+
+namespace {
+
+// Bug: `replay --trace` on an empty file or a directory exited 0 and printed nothing.
+TEST(Cli, ReplayOfAnEmptyTraceOrADirectoryIsBadInput) {
+  const auto graph = (kGraphs / "paper-experiment.json").string();
+  const auto empty = scratch() / "empty.jsonl";
+  std::ofstream(empty).flush();
+  const auto a = cli("replay --trace " + empty.string() + " --graph " + graph);
+  EXPECT_EQ(a.exit, 2) << a.out;
+  EXPECT_NE(a.out.find("no ticks"), std::string::npos) << a.out;
+  const auto b = cli("replay --trace " + scratch().string() + " --graph " + graph);
+  EXPECT_EQ(b.exit, 2) << b.out;
+  EXPECT_NE(b.out.find("is a directory"), std::string::npos) << b.out;
+  for (const char* command : {"verify ", "lint ", "export --format dot ", "replay "}) {
+    const auto r = cli(command + scratch().string());
+    EXPECT_EQ(r.exit, 2) << command << r.out;
+    EXPECT_NE(r.out.find("is a directory"), std::string::npos) << command << r.out;
+  }
+}
+
+TEST(Cli, Version) {
+  const auto r = cli("--version");
+  EXPECT_EQ(r.exit, 0) << r.out;
+  EXPECT_EQ(r.out.rfind("arbiter ", 0), 0u) << r.out;
+}
+
+}  // namespace

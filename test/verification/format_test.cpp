@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <functional>
 #include <filesystem>
 #include <fstream>
 #include <unistd.h>
@@ -197,6 +198,90 @@ TEST(GraphFormat, ExampleGraphsValidateAgainstTheSchema) {
       schema.string() + "' '" + bad.string() + "'";
   for (const auto& g : arbiter::test::exampleGraphs()) command += " '" + (kGraphs / g.file).string() + "'";
   EXPECT_EQ(std::system(command.c_str()), 0);
+}
+
+}  // namespace
+
+namespace {
+
+std::string problemOf(const std::function<void()>& read) {
+  try {
+    read();
+  } catch (const ver::FormatError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+const char* kGraphHead = R"({"format": "arbiter-graph", "version": 1, "root": )";
+
+// Bug: a number that overflows a double (1e999) left nlohmann's exception (exit 3) without the
+// file or the element.
+TEST(InputEdgeCases, OverflowingNumbersNameTheFileAndTheElement) {
+  const auto graph = std::string(kGraphHead) +
+                     R"({"name": "R", "kind": "random", "options": [{"name": "a", "kind": "behavior", "weight": 1e999}]}})";
+  const auto e = problemOf([&] { (void)ver::parseGraph(graph, "g.json"); });
+  EXPECT_NE(e.find("g.json: root.options[0].weight"), std::string::npos) << e;
+  EXPECT_NE(e.find("1e999"), std::string::npos) << e;
+  const auto replay = R"({"format": "arbiter-replay", "version": 1, "graph": )" +
+                      std::string(kGraphHead) + R"({"name": "P", "kind": "priority", "options": [{"name": "a", "kind": "behavior"}]}},
+      "ticks": [{"time": -1e999, "inputs": []}]})";
+  const auto r = problemOf([&] { (void)ver::parseReplay(replay, "r.json"); });
+  EXPECT_NE(r.find("r.json: ticks[0].time"), std::string::npos) << r;
+  const auto t = problemOf([&] { (void)ver::parseTraceLine(R"({"tick": 1, "time": 2e400, "nodes": []})", "t.jsonl", 3); });
+  EXPECT_NE(t.find("t.jsonl:line 3: time"), std::string::npos) << t;
+}
+
+// Bug: a key given twice in one object silently took the last value (a priority root could
+// become a cost arbitrator).
+TEST(InputEdgeCases, DuplicateKeysAreRejected) {
+  const auto graph = std::string(kGraphHead) + R"({"name": "Root", "kind": "priority", "kind": "cost", "options": []}})";
+  const auto e = problemOf([&] { (void)ver::parseGraph(graph, "g.json"); });
+  EXPECT_NE(e.find("g.json: root.kind"), std::string::npos) << e;
+  EXPECT_NE(e.find("twice"), std::string::npos) << e;
+}
+
+// Bug: a directory as a graph file exited 3 ("basic_filebuf::underflow").
+TEST(InputEdgeCases, ADirectoryIsNoFile) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto e = problemOf([&] { (void)ver::readGraphFile(dir); });
+  EXPECT_NE(e.find("is a directory"), std::string::npos) << e;
+  EXPECT_NE(problemOf([&] { (void)ver::readTraceFile(dir); }).find("is a directory"), std::string::npos);
+  EXPECT_NE(problemOf([&] { (void)ver::readReplayFile(dir); }).find("is a directory"), std::string::npos);
+}
+
+// A graph 10,000 levels deep: read, written and linted without a deep recursion, and the
+// error paths stay short (they used to be built at every level, quadratic in the depth).
+TEST(InputEdgeCases, DeepGraphsReadAndWrite) {
+  std::string text = R"({"name": "Leaf", "kind": "behavior"})";
+  for (int k = 0; k < 10000; ++k) text = R"({"name": "L)" + std::to_string(k) + R"(", "kind": "priority", "options": [)" + text + "]}";
+  const auto s = ver::parseGraph(std::string(kGraphHead) + text + "}", "deep.json");
+  ASSERT_EQ(s.size(), 10001u);
+  EXPECT_EQ(s.back().depth, 10000);
+  const auto again = ver::parseGraph(ver::writeGraph(s));
+  expectSame(again, s);
+  auto broken = std::string(kGraphHead) + text + "}";
+  broken.replace(broken.find("\"behavior\""), 10, "\"behaviour\"");
+  const auto e = problemOf([&] { (void)ver::parseGraph(broken, "deep.json"); });
+  EXPECT_NE(e.find("unknown value \"behaviour\""), std::string::npos) << e.substr(0, 200);
+}
+
+TEST(InputEdgeCases, TraceLinesMustFitTheirGraph) {
+  const auto s = arb::describe(*arbiter::examples::experimentGraph());
+  arb::DecisionTrace t;
+  t.nodes.resize(s.size());
+  t.selectedLeaf = 1;
+  EXPECT_EQ(ver::checkTraceAgainst(s, t, "t.jsonl", 1), "");
+  t.selectedLeaf = 99;
+  EXPECT_NE(ver::checkTraceAgainst(s, t, "t.jsonl", 1).find("t.jsonl:line 1: selectedLeaf: 99"), std::string::npos);
+  t.selectedLeaf = 0;  // the root is an arbitrator, not a behavior
+  EXPECT_NE(ver::checkTraceAgainst(s, t, "t.jsonl", 1).find("selectedLeaf"), std::string::npos);
+  t.selectedLeaf = -1;
+  t.nodes[0].selectedOption = 3;  // the root has 3 options: 0, 1, 2
+  EXPECT_NE(ver::checkTraceAgainst(s, t, "t.jsonl", 1).find("nodes[0].selectedOption: 3"), std::string::npos);
+  t.nodes[0].selectedOption = 2;
+  t.nodes[1].selectedOption = 0;  // node 1 is a behavior
+  EXPECT_NE(ver::checkTraceAgainst(s, t, "t.jsonl", 1).find("nodes[1].selectedOption"), std::string::npos);
 }
 
 }  // namespace

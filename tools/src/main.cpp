@@ -7,6 +7,10 @@
 
 #include "arbiter/tools/subcommand.hpp"
 
+#ifndef ARBITER_VERSION
+#define ARBITER_VERSION "(version unknown)"
+#endif
+
 namespace arbiter::tools {
 
 std::vector<Subcommand>& subcommands() {
@@ -27,7 +31,7 @@ void printUsage(std::ostream& out) {
     out << "  " << command.name << std::string(command.name.size() < 12 ? 12 - command.name.size() : 1, ' ')
         << command.summary << '\n';
   }
-  out << "\n'arbiter <command> --help' describes a command.\n"
+  out << "\n'arbiter <command> --help' describes a command; 'arbiter --version' prints the version.\n"
          "exit codes: 0 ok, 1 a check failed, 2 bad input or usage, 3 internal error\n";
 }
 
@@ -42,6 +46,10 @@ int main(int argc, char** argv) {
   const std::string_view name = argv[1];
   if (name == "--help" || name == "-h" || name == "help") {
     printUsage(std::cout);
+    return kExitOk;
+  }
+  if (name == "--version" || name == "version") {
+    std::cout << "arbiter " << ARBITER_VERSION << '\n';
     return kExitOk;
   }
   const auto& commands = subcommands();

@@ -31,14 +31,20 @@ constexpr const char* kUsage =
 int printTraceFile(const std::string& tracePath, const std::string& graphPath, bool all) {
   try {
     const auto structure = ver::readGraphFile(graphPath);
-    for (const auto& t : ver::readTraceFile(tracePath)) {
-      if (t.nodes.size() != structure.size()) {
-        std::cerr << "arbiter replay: " << tracePath << ": tick " << t.tick << " has " << t.nodes.size()
-                  << " node records, the graph " << structure.size() << " nodes\n";
+    std::vector<std::size_t> lines;
+    const auto traces = ver::readTraceFile(tracePath, &lines);
+    if (traces.empty()) {
+      std::cerr << "arbiter replay: " << tracePath << ": no ticks (the trace file has no lines)\n";
+      return tools::kExitBadInput;
+    }
+    // Every line is checked against the graph before anything is printed.
+    for (std::size_t k = 0; k < traces.size(); ++k) {
+      if (const auto problem = ver::checkTraceAgainst(structure, traces[k], tracePath, lines[k]); !problem.empty()) {
+        std::cerr << "arbiter replay: " << problem << '\n';
         return tools::kExitBadInput;
       }
-      arb::printTrace(std::cout, structure, t, {.showUnevaluated = all, .colour = false});
     }
+    for (const auto& t : traces) arb::printTrace(std::cout, structure, t, {.showUnevaluated = all, .colour = false});
   } catch (const ver::FormatError& e) {
     std::cerr << "arbiter replay: " << e.what() << '\n';
     return tools::kExitBadInput;

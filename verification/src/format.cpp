@@ -4,6 +4,7 @@
 #include "arbiter/verification/format.hpp"
 
 #include <array>
+#include <deque>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -82,20 +83,34 @@ std::string choices(const std::array<std::pair<E, const char*>, N>& table) {
 
 // ----- reading with a path ------------------------------------------------------------------
 
-/// A JSON value and where it is in the document: every error names the place.
+/// A JSON value and where it is in the document: every error names the place. The path is
+/// built only for an error, from the chain of parents (building it at every level made deep
+/// documents quadratic); a parent must outlive its children.
 class At {
  public:
-  At(const Json& value, std::string path, const std::string& file) : v_(value), path_(std::move(path)), file_(file) {}
+  At(const Json& value, std::string path, const std::string& file) : v_(value), root_(std::move(path)), file_(file) {}
 
-  [[noreturn]] void fail(const std::string& problem) const { throw FormatError(file_, path_, problem); }
+  [[noreturn]] void fail(const std::string& problem) const { throw FormatError(file_, path(), problem); }
+
+  [[nodiscard]] std::string path() const {
+    std::vector<const At*> chain;
+    for (const At* a = this; a; a = a->parent_) chain.push_back(a);
+    std::string out = chain.back()->root_;
+    for (auto it = chain.rbegin() + 1; it != chain.rend(); ++it) {
+      const At& a = **it;
+      if (a.isIndex_) {
+        out += "[" + std::to_string(a.index_) + "]";
+      } else {
+        out += (out.empty() ? "" : ".") + a.key_;
+      }
+    }
+    return out;
+  }
 
   [[nodiscard]] const Json& json() const noexcept { return v_; }
-  [[nodiscard]] const std::string& path() const noexcept { return path_; }
 
-  [[nodiscard]] At key(const std::string& name) const {
-    return At(v_.at(name), path_.empty() ? name : path_ + "." + name, file_);
-  }
-  [[nodiscard]] At index(std::size_t i) const { return At(v_.at(i), path_ + "[" + std::to_string(i) + "]", file_); }
+  [[nodiscard]] At key(const std::string& name) const { return At(v_.at(name), this, name, 0, false); }
+  [[nodiscard]] At index(std::size_t i) const { return At(v_.at(i), this, {}, i, true); }
   [[nodiscard]] bool has(const std::string& name) const { return v_.is_object() && v_.contains(name); }
 
   void expectObject(std::initializer_list<const char*> allowed) const {
@@ -162,32 +177,184 @@ class At {
   }
 
  private:
+  At(const Json& value, const At* parent, std::string key, std::size_t index, bool isIndex)
+      : v_(value), parent_(parent), key_(std::move(key)), index_(index), isIndex_(isIndex), file_(parent->file_) {}
+
   const Json& v_;
-  std::string path_;
+  const At* parent_ = nullptr;
+  std::string root_;  // the path of a chain's first element
+  std::string key_;
+  std::size_t index_ = 0;
+  bool isIndex_ = false;
   const std::string& file_;
 };
 
-Json parseJson(std::string_view text, const std::string& file) {
-  try {
-    return Json::parse(text.begin(), text.end());
-  } catch (const nlohmann::json::parse_error& e) {
-    // e.byte is the position of the error; turn it into line:column.
-    std::size_t line = 1;
-    std::size_t column = 1;
-    for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        column = 1;
-      } else {
-        ++column;
+/// Builds the document like nlohmann's own DOM parser, and rejects what it would accept
+/// silently or report without a place: a key given twice in one object (the later value would
+/// win), and a number too large for a double. Iterative: nesting costs no stack.
+class DomBuilder final : public nlohmann::json_sax<Json> {
+ public:
+  explicit DomBuilder(Json& root) : root_(root) {}
+
+  bool null() override { return put(nullptr); }
+  bool boolean(bool v) override { return put(v); }
+  bool number_integer(number_integer_t v) override { return put(v); }
+  bool number_unsigned(number_unsigned_t v) override { return put(v); }
+  bool number_float(number_float_t v, const string_t&) override { return put(v); }
+  bool string(string_t& v) override { return put(v); }
+  bool binary(binary_t& v) override { return put(Json::binary(v)); }
+  bool start_object(std::size_t) override {
+    Json* j = put(Json::object());
+    stack_.push_back({j, {}, 0});
+    return true;
+  }
+  bool key(string_t& k) override {
+    auto& top = stack_.back();
+    if (top.value->contains(k)) {
+      problem_ = "the key \"" + k + "\" is given twice in one object (which one counts would be a guess)";
+      top.key = k;
+      return false;
+    }
+    top.key = k;
+    return true;
+  }
+  bool end_object() override {
+    stack_.pop_back();
+    return true;
+  }
+  bool start_array(std::size_t) override {
+    Json* j = put(Json::array());
+    stack_.push_back({j, {}, 0});
+    return true;
+  }
+  bool end_array() override {
+    stack_.pop_back();
+    return true;
+  }
+  bool parse_error(std::size_t position, const std::string& token, const nlohmann::detail::exception& e) override {
+    position_ = position;
+    if (e.id == 406) {  // out_of_range.406: number overflow
+      problem_ = "the number " + token + " is too large for a double";
+    } else {
+      std::string what = e.what();
+      const auto cut = what.find("syntax error");
+      syntax_ = cut != std::string::npos ? what.substr(cut) : what;
+    }
+    return false;
+  }
+
+  /// Where the builder stopped, in the dotted form of the readers' messages.
+  [[nodiscard]] std::string path() const {
+    std::string out;
+    for (std::size_t i = 0; i < stack_.size(); ++i) {
+      const auto& f = stack_[i];
+      if (f.value->is_array()) {
+        // The element being read: already added if it is a container being filled (a deeper frame).
+        const auto index = i + 1 < stack_.size() ? f.value->size() - 1 : f.value->size();
+        out += "[" + std::to_string(index) + "]";
+      } else if (!f.key.empty()) {
+        out += (out.empty() ? "" : ".") + f.key;
       }
     }
-    std::string what = e.what();
-    const auto cut = what.find("syntax error");
-    if (cut != std::string::npos) what = what.substr(cut);
-    throw FormatError(file, "", "not valid JSON at line " + std::to_string(line) + ", column " +
-                                    std::to_string(column) + ": " + what);
+    return out;
   }
+
+  std::string problem_;  // a place-bound problem (duplicate key, overflow)
+  std::string syntax_;   // a syntax error
+  std::size_t position_ = 0;
+
+ private:
+  struct Frame {
+    Json* value;
+    std::string key;
+    std::size_t count;
+  };
+
+  template <typename V>
+  Json* put(V&& v) {
+    if (stack_.empty()) {
+      root_ = Json(std::forward<V>(v));
+      return &root_;
+    }
+    auto& top = stack_.back();
+    ++top.count;
+    if (top.value->is_array()) {
+      top.value->push_back(Json(std::forward<V>(v)));
+      return &top.value->back();
+    }
+    auto& slot = (*top.value)[top.key];
+    slot = Json(std::forward<V>(v));
+    return &slot;
+  }
+
+  Json& root_;
+  std::vector<Frame> stack_;
+};
+
+Json parseJson(std::string_view text, const std::string& file) {
+  Json doc;
+  DomBuilder builder(doc);
+  const bool ok = Json::sax_parse(text.begin(), text.end(), &builder, nlohmann::json::input_format_t::json, true);
+  if (ok) return doc;
+  if (!builder.problem_.empty()) throw FormatError(file, builder.path(), builder.problem_);
+  // e.byte is the position of the error; turn it into line:column.
+  std::size_t line = 1;
+  std::size_t column = 1;
+  for (std::size_t i = 0; i + 1 < builder.position_ && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  throw FormatError(file, "", "not valid JSON at line " + std::to_string(line) + ", column " + std::to_string(column) + ": " +
+                                  builder.syntax_);
+}
+
+/// Like nlohmann's dump(2), but the indentation stops growing after kIndentCap levels, so that
+/// the text of a deep graph stays linear in its size (two spaces per level made a 10,000-level
+/// graph a gigabyte). Iterative: no recursion over the nesting. Identical to dump(2) for
+/// documents less deep than the cap.
+constexpr std::size_t kIndentCap = 100;
+
+std::string pretty(const Json& root) {
+  std::string out;
+  struct Frame {
+    const Json* container;
+    Json::const_iterator next;
+    std::size_t depth;
+    bool first;
+  };
+  std::vector<Frame> stack;
+  const auto indent = [&](std::size_t depth) { out.append(2 * std::min(depth, kIndentCap), ' '); };
+  // Writes one value; a non-empty container opens a frame instead of being written at once.
+  const auto value = [&](const Json& j, std::size_t depth) {
+    if (j.is_structured() && !j.empty()) {
+      out += j.is_object() ? "{\n" : "[\n";
+      stack.push_back({&j, j.cbegin(), depth + 1, true});
+    } else {
+      out += j.dump();
+    }
+  };
+  value(root, 0);
+  while (!stack.empty()) {
+    auto& f = stack.back();
+    if (f.next == f.container->cend()) {
+      out += "\n";
+      indent(f.depth - 1);
+      out += f.container->is_object() ? "}" : "]";
+      stack.pop_back();
+      continue;
+    }
+    if (!f.first) out += ",\n";
+    f.first = false;
+    indent(f.depth);
+    const auto it = f.next++;
+    if (f.container->is_object()) out += Json(it.key()).dump() + ": ";
+    value(*it, f.depth);  // may push: `f` is not used after this
+  }
+  return out;
 }
 
 void expectHeader(const At& doc, const char* format) {
@@ -201,7 +368,8 @@ void expectHeader(const At& doc, const char* format) {
 
 // ----- graph -----------------------------------------------------------------------------
 
-Json writeNode(const arb::GraphStructure& s, std::size_t i) {
+/// One node's object without its options.
+Json nodeObject(const arb::GraphStructure& s, std::size_t i) {
   const auto& n = s[i];
   Json j;
   j["name"] = n.name;
@@ -222,12 +390,20 @@ Json writeNode(const arb::GraphStructure& s, std::size_t i) {
     if (n.finiteCost) j["finiteCost"] = true;
   }
   if (n.kind == arb::NodeKind::Random) j["seed"] = n.seed;
-  if (n.kind != arb::NodeKind::Behavior) {
-    Json options = Json::array();
-    for (const auto c : n.children) options.push_back(writeNode(s, static_cast<std::size_t>(c)));
-    j["options"] = options;
-  }
+  if (n.kind != arb::NodeKind::Behavior) j["options"] = Json::array();
   return j;
+}
+
+/// The tree below node `top`, built from the leaves up (no recursion: graphs can be deep).
+Json writeNode(const arb::GraphStructure& s, std::size_t top) {
+  std::vector<Json> built(s.size());
+  auto last = top;
+  while (!s[last].children.empty()) last = static_cast<std::size_t>(s[last].children.back());
+  for (std::size_t i = last + 1; i-- > top;) {  // reverse pre-order: options before their arbitrator
+    built[i] = nodeObject(s, i);
+    for (const auto c : s[i].children) built[i]["options"].push_back(std::move(built[static_cast<std::size_t>(c)]));
+  }
+  return std::move(built[top]);
 }
 
 Json graphDocument(const arb::GraphStructure& structure) {
@@ -238,7 +414,8 @@ Json graphDocument(const arb::GraphStructure& structure) {
   return doc;
 }
 
-void readNode(const At& at, arb::GraphStructure& out, std::int32_t parent, std::int32_t indexInParent) {
+/// Reads one node (not its options) and appends it; returns whether it lists options.
+bool readOne(const At& at, arb::GraphStructure& out, std::int32_t parent, std::int32_t indexInParent) {
   at.expectObject({"name", "kind", "flags", "weight", "contracts", "hysteresis", "minDwell", "finiteCost", "seed", "options",
                    "comment"});
   arb::NodeInfo info;
@@ -311,13 +488,32 @@ void readNode(const At& at, arb::GraphStructure& out, std::int32_t parent, std::
   out.push_back(std::move(info));
   if (out[static_cast<std::size_t>(index)].kind == arb::NodeKind::Behavior) {
     if (at.has("options")) at.key("options").fail("a behavior has no options (only arbitrators do)");
-    return;
+    return false;
   }
   if (!at.has("options")) at.fail("missing key \"options\" (an arbitrator lists its options; [] for none)");
-  const auto options = at.key("options");
-  options.expectArray();
-  for (std::size_t k = 0; k < options.json().size(); ++k) {
-    readNode(options.index(k), out, index, static_cast<std::int32_t>(k));
+  at.key("options").expectArray();
+  return true;
+}
+
+/// Reads the tree below `root` in pre-order, with a work list instead of a recursion. The At
+/// of every node and options list stays alive (a deque) because error paths go through them.
+void readNode(const At& root, arb::GraphStructure& out) {
+  std::deque<At> places;
+  struct Work {
+    const At* at;
+    std::int32_t parent;
+    std::int32_t indexInParent;
+  };
+  std::vector<Work> work{{&root, -1, -1}};
+  while (!work.empty()) {
+    const auto w = work.back();
+    work.pop_back();
+    const auto index = static_cast<std::int32_t>(out.size());
+    if (!readOne(*w.at, out, w.parent, w.indexInParent)) continue;
+    const At& options = places.emplace_back(w.at->key("options"));
+    for (std::size_t k = options.json().size(); k-- > 0;) {
+      work.push_back({&places.emplace_back(options.index(k)), index, static_cast<std::int32_t>(k)});
+    }
   }
 }
 
@@ -327,7 +523,8 @@ arb::GraphStructure readGraphDocument(const At& doc) {
   if (doc.has("description")) (void)doc.key("description").string();
   if (!doc.has("root")) doc.fail("missing key \"root\" (the root node of the graph)");
   arb::GraphStructure structure;
-  readNode(doc.key("root"), structure, -1, -1);
+  const auto root = doc.key("root");
+  readNode(root, structure);
   try {
     arb::validateStructure(structure);
   } catch (const std::invalid_argument& e) {
@@ -507,16 +704,46 @@ FormatError::FormatError(std::string file, std::string where, std::string proble
       problem_(std::move(problem)) {}
 
 std::string readText(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw FormatError(path.string(), "", "is a directory, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FormatError(path.string(), "", "cannot open the file");
   std::ostringstream text;
-  text << in.rdbuf();
+  try {
+    text << in.rdbuf();
+  } catch (const std::exception& e) {
+    throw FormatError(path.string(), "", std::string("cannot read the file: ") + e.what());
+  }
+  if (in.bad()) throw FormatError(path.string(), "", "cannot read the file");
   return text.str();
+}
+
+std::string checkTraceAgainst(const arb::GraphStructure& s, const arb::DecisionTrace& t, const std::string& file,
+                              std::size_t line) {
+  const std::string where = file + (line > 0 ? ":line " + std::to_string(line) : std::string()) + ": ";
+  if (t.nodes.size() != s.size()) {
+    return where + "nodes: " + std::to_string(t.nodes.size()) + " node records, the graph has " + std::to_string(s.size()) +
+           " nodes";
+  }
+  if (t.selectedLeaf != -1 && (t.selectedLeaf < 0 || static_cast<std::size_t>(t.selectedLeaf) >= s.size() ||
+                               s[static_cast<std::size_t>(t.selectedLeaf)].kind != arb::NodeKind::Behavior)) {
+    return where + "selectedLeaf: " + std::to_string(t.selectedLeaf) +
+           " is no behavior of the graph (-1 for none, else the node index of a behavior)";
+  }
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const auto k = t.nodes[i].selectedOption;
+    if (k == -1) continue;
+    if (k < -1 || static_cast<std::size_t>(k) >= s[i].children.size()) {
+      return where + "nodes[" + std::to_string(i) + "].selectedOption: " + std::to_string(k) + " is no option of '" + s[i].name +
+             "' (it has " + std::to_string(s[i].children.size()) + "; -1 for none)";
+    }
+  }
+  return "";
 }
 
 std::string writeGraph(const arb::GraphStructure& structure) {
   if (structure.empty()) throw std::invalid_argument("writeGraph: empty structure");
-  return graphDocument(structure).dump(2) + "\n";
+  return pretty(graphDocument(structure)) + "\n";
 }
 
 arb::GraphStructure parseGraph(std::string_view text, const std::string& file) {
@@ -556,7 +783,7 @@ std::string writeReplay(const ReplayFile& replay) {
     ticks.push_back(j);
   }
   doc["ticks"] = ticks;
-  return doc.dump(2) + "\n";
+  return pretty(doc) + "\n";
 }
 
 ReplayFile parseReplay(std::string_view text, const std::string& file, const std::filesystem::path& baseDir) {
@@ -629,7 +856,7 @@ arb::DecisionTrace parseTraceLine(std::string_view text, const std::string& file
   return t;
 }
 
-std::vector<arb::DecisionTrace> readTraceFile(const std::filesystem::path& path) {
+std::vector<arb::DecisionTrace> readTraceFile(const std::filesystem::path& path, std::vector<std::size_t>* lines) {
   const auto text = readText(path);
   std::vector<arb::DecisionTrace> out;
   std::istringstream in(text);
@@ -639,6 +866,7 @@ std::vector<arb::DecisionTrace> readTraceFile(const std::filesystem::path& path)
     ++number;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     out.push_back(parseTraceLine(line, path.string(), number));
+    if (lines) lines->push_back(number);
   }
   return out;
 }

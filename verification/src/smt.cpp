@@ -528,16 +528,26 @@ class Encoding {
   }
 
   /// Equalities fixing the state before the tick (the inputs and the time stay free): whether
-  /// the root is in control, and the active option and `since` of every arbitrator that has
-  /// one. Inv (asserted with the step) then makes every other arbitrator inactive, so this is
-  /// linear in the depth of the path, not in the graph.
-  z3::expr fixState(const arb::GraphState& state) {
+  /// the root is in control, the active options on the path, and the `since` of every cost
+  /// arbitrator with a dwell time on it (no other `since` enters the tick's selection). Inv
+  /// (asserted with the step) makes every arbitrator off the path inactive. `compact`: only the
+  /// deepest active option, from which Inv implies the whole path (one equality per state
+  /// class, for exports with a query per class); this needs Inv of every node on the path.
+  z3::expr fixState(const arb::GraphState& state, bool compact = false) {
     std::vector<z3::expr> f{rootInControl == ctx_.bool_val(state.rootInControl)};
+    std::int32_t deepest = -1;
     for (std::size_t i = 0; i < s_.size(); ++i) {
       const auto k = state.activeOption[i];
       if (k < 0 || !nodes_[i].since) continue;
-      f.push_back(nodes_[i].act[static_cast<std::size_t>(k)]);
-      f.push_back(*nodes_[i].since == realOf(ctx_, state.activeSince[i]));
+      if (!compact) f.push_back(nodes_[i].act[static_cast<std::size_t>(k)]);
+      if (deepest < 0 || s_[i].depth > s_[static_cast<std::size_t>(deepest)].depth) deepest = static_cast<std::int32_t>(i);
+      if (s_[i].kind == arb::NodeKind::Cost && s_[i].minDwell > 0.0) {
+        f.push_back(*nodes_[i].since == realOf(ctx_, state.activeSince[i]));
+      }
+    }
+    if (compact && deepest >= 0) {
+      const auto d = static_cast<std::size_t>(deepest);
+      f.push_back(nodes_[d].act[static_cast<std::size_t>(state.activeOption[d])]);
     }
     return allOf(f);
   }
@@ -1368,7 +1378,7 @@ std::string exportSmtlib(const arb::GraphStructure& structure, const EncodingOpt
     const ShadowAnalysis classes(structure, fallback);
     for (const auto& c : stateClasses(structure)) {
       query("I2-shadow:" + (c.leaf < 0 ? std::string("initial") : std::to_string(c.leaf)),
-            enc.fixState(classes.stateOf(c)) && enc.selectedForEveryDraw(fallback));
+            enc.fixState(classes.stateOf(c), true) && enc.selectedForEveryDraw(fallback));
     }
   }
   // I3-I5 are split per arbitrator (sound: the disjunction is satisfiable iff one part is);

@@ -80,10 +80,16 @@ arb::GraphState initialState(const arb::GraphStructure& structure);
 std::string writeTraceLine(const arb::DecisionTrace& trace);
 /// Parses one line. Throws FormatError; `line` numbers the line in messages.
 arb::DecisionTrace parseTraceLine(std::string_view text, const std::string& file = {}, std::size_t line = 0);
-/// Reads every non-empty line of a trace file.
-std::vector<arb::DecisionTrace> readTraceFile(const std::filesystem::path& path);
+/// Reads every non-empty line of a trace file (their line numbers into `lines`, if given).
+std::vector<arb::DecisionTrace> readTraceFile(const std::filesystem::path& path, std::vector<std::size_t>* lines = nullptr);
 
-/// Reads a whole text file; throws FormatError when it cannot.
+/// "" if the trace fits the graph (one record per node, selectedLeaf -1 or a behavior,
+/// every selectedOption -1 or an option of its node); else what is wrong, naming the file, the
+/// line and the element.
+std::string checkTraceAgainst(const arb::GraphStructure& structure, const arb::DecisionTrace& trace, const std::string& file,
+                              std::size_t line);
+
+/// Reads a whole text file; throws FormatError when it cannot (also for a directory).
 std::string readText(const std::filesystem::path& path);
 
 }  // namespace arbiter::verification
