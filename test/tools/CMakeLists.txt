@@ -24,6 +24,9 @@ arbiter_cli_test(demo EXIT 0
   OUTPUT "decision: ChangeLaneRight.*decision: ParkNearGoal.*decision: SafeStop.*37 ticks; every tick handed out"
   ARGS demo)
 arbiter_cli_test(demo_bad_option EXIT 2 ERROR "unknown option '--bogus'" ARGS demo --bogus)
+arbiter_cli_test(version EXIT 0 OUTPUT "^arbiter [0-9]+[.][0-9]+[.][0-9]+" ARGS --version)
+# A directory given as a map: exit 2, named (it used to be an internal error, exit 3).
+arbiter_cli_test(map_directory EXIT 2 ERROR "examples: is a directory" ARGS map info ${PROJECT_SOURCE_DIR}/examples)
 
 if(TARGET arbiter_verification)
   set(graphs ${PROJECT_SOURCE_DIR}/examples/graphs)

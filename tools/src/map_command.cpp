@@ -11,6 +11,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -201,6 +202,11 @@ int runMap(arbiter::tools::Args args) {
     return kExitBadInput;
   }
   std::optional<geo::LoadedMap> loaded;
+  std::error_code ec;
+  if (std::filesystem::is_directory(o.file, ec)) {  // the loaders would fail reading it, with no file named
+    std::cerr << "arbiter map: " << o.file << ": is a directory, not a map file\n";
+    return kExitBadInput;
+  }
   try {
     const geo::UtmProjector projector(o.origin);
     loaded = geo::loadMap(o.file, projector);
