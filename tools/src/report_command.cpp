@@ -247,7 +247,12 @@ int runReport(tools::Args args) {
   const auto findings = ver::lint(s);
   std::cout << "arbiter report: '" << s[0].name << "' (" << s.size() << " nodes): lint, SMT" << (spin ? ", SPIN" : "")
             << ", properties (" << propertyOptions.runs << " cases each)\n";
-  const auto smt = ver::verifySmt(s);
+  const auto smt = [&] {
+    tools::Progress progress("arbiter report: SMT:");
+    ver::EncodingOptions options;
+    options.progress = progress.callback();
+    return ver::verifySmt(s, options);
+  }();
   std::map<std::string, const ver::CheckResult*> smtRow;
   for (const auto& r : smt.results) smtRow[r.id] = &r;
   std::vector<std::string> counterexamples;

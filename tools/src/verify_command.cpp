@@ -254,7 +254,10 @@ int runVerify(tools::Args args) {
 
   const auto findings = ver::lint(structure);
   if (engine == "spin") return runSpinEngine(graphPath, structure, findings, outDir, composition, nullptr);
+  tools::Progress progress("arbiter verify:");
+  options.progress = progress.callback();
   const auto report = ver::verifySmt(structure, options);
+  progress.done();
 
   // Counterexample files, each replayed through the kernel at once.
   std::vector<std::string> files(report.results.size());

@@ -962,6 +962,7 @@ struct Checker {
 
   void run(CheckResult& result, const std::vector<Named>& violations, bool expectSat = false) {
     const auto t0 = Clock::now();
+    if (options.progress) options.progress(result.id + " on the whole encoding");
     const z3::expr violation = disjunction(ctx, violations);
     // A fresh solver per query that preprocesses the problem first (solve-eqs eliminates the
     // definitional equations): 10-100x faster on large graphs than the incremental solver,
@@ -1036,7 +1037,8 @@ class LocalScreen {
   LocalScreen(z3::context& ctx, const Encoding& enc, bool withContracts)
       : ctx_(ctx), enc_(enc), withContracts_(withContracts) {}
 
-  Screened screen(const std::vector<std::vector<Named>>& invariants, std::size_t lemmaIndex) {
+  Screened screen(const std::vector<std::vector<Named>>& invariants, std::size_t lemmaIndex,
+                  const std::function<void(const std::string&)>& progress = {}) {
     Screened out;
     out.remaining.resize(invariants.size());
     out.seconds.assign(invariants.size(), 0.0);
@@ -1053,7 +1055,11 @@ class LocalScreen {
         }
       }
     }
+    std::size_t done = 0;
     for (const auto& [node, items] : byNode) {
+      if (progress && done++ % 64 == 0) {
+        progress("slices " + std::to_string(done) + "/" + std::to_string(byNode.size()) + " (Inv, I1-I5 per arbitrator)");
+      }
       const auto t0 = Clock::now();
       const auto slice = sliceOf(node, out.i4Proven);
       std::vector<Named> all;
@@ -1236,6 +1242,7 @@ VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptio
   // The older arithmetic solver is faster on these queries (equalities over small integers).
   z3::set_param("smt.arith.solver", 2);
   z3::context ctx;
+  if (options.progress) options.progress("encoding " + std::to_string(structure.size()) + " nodes");
   Encoding enc(ctx, structure, options.mutation);
   std::vector<z3::expr> base = enc.step;
   base.insert(base.end(), enc.invariant.begin(), enc.invariant.end());
@@ -1257,7 +1264,7 @@ VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptio
       enc.violationsI3(),  enc.violationsI4(), enc.violationsI5()};
   LocalScreen local(ctx, enc, options.assumeContracts);
   Screened screened{invariants, std::vector<double>(invariants.size(), 0.0), std::vector<char>(structure.size(), 0)};
-  if (options.localScreening) screened = local.screen(invariants, kI4);
+  if (options.localScreening) screened = local.screen(invariants, kI4, options.progress);
   {
     auto& r = row("Inv", "structural invariant G1 is inductive");
     finish(checker, r, screened, kInv);
@@ -1277,6 +1284,7 @@ VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptio
       finish(checker, r, screened, kI2);  // reach: when all else fails, F is selected
       report.i2Reach = r.verdict;
       const auto t1 = Clock::now();
+      if (options.progress) options.progress("I2: not shadowed, per class of states");
       shadow.emplace(structure, fallback);
       CheckResult notShadowed = checkNotShadowed(*shadow, enc, local, checker, options, report.shadow);
       report.shadow.seconds = since(t1);

@@ -13,6 +13,7 @@
 //   since_A (Real).
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -49,6 +50,8 @@ struct EncodingOptions {
   /// "Local queries"); false: every invariant is one query on the whole encoding (slower on
   /// large graphs; the tests compare both).
   bool localScreening = true;
+  /// Called now and then with what the proof is doing (for a progress display); may be empty.
+  std::function<void(const std::string&)> progress;
 };
 
 /// One concrete tick: a state satisfying Inv, the inputs and the time.
