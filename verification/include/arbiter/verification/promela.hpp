@@ -126,7 +126,7 @@ struct SpinOptions {
   int hashBits = 20;         ///< pan -w
   int maxDepth = 1000000;    ///< pan -m (steps of the search; a tick is a few)
   /// Called with one line before each model and each pan run (for a progress display).
-  std::function<void(const std::string&)> progress;
+  std::function<void(const std::string&)> progress = {};
 };
 
 /// Runs `spin -a`, compiles pan at -O0 and checks every property of the model; for a violation

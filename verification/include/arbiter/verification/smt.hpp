@@ -51,7 +51,7 @@ struct EncodingOptions {
   /// large graphs; the tests compare both).
   bool localScreening = true;
   /// Called now and then with what the proof is doing (for a progress display); may be empty.
-  std::function<void(const std::string&)> progress;
+  std::function<void(const std::string&)> progress = {};
 };
 
 /// One concrete tick: a state satisfying Inv, the inputs and the time.
