@@ -8,6 +8,7 @@
 #include "arbiter/arbitration/describe.hpp"
 #include "arbiter/examples/paper_graphs.hpp"
 #include "arbiter/verification/lint.hpp"
+#include "arbiter/verification/replay.hpp"
 #include "arbiter/verification/smt.hpp"
 
 namespace {
@@ -42,6 +43,27 @@ void BM_VerifySmtRandom(benchmark::State& state) {
 BENCHMARK(BM_VerifySmtRandom)->Arg(40)->Arg(200)->Arg(2000)->Unit(benchmark::kMillisecond)->UseRealTime();
 // About a minute per iteration: one repetition, whatever --benchmark_repetitions says.
 BENCHMARK(BM_VerifySmtRandom)->Arg(20000)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1)->Repetitions(1);
+
+// A violation is found as fast as a proof: plantedStructure's chain shadows the fallback. One
+// iteration is the whole proof (every row) plus the replay of the counterexample in the kernel.
+void BM_VerifySmtPlanted(benchmark::State& state) {
+  const auto structure = v::plantedStructure(static_cast<std::size_t>(state.range(0)), 1);
+  v::VerifyReport report;
+  for (auto _ : state) {
+    report = v::verifySmt(structure);
+    bool shown = false;
+    for (const auto& r : report.results) {
+      if (r.id != "I2" || !r.counterexample) continue;
+      for (const auto& violation : v::runReplay(v::replayOf(structure, r)).front().violations) {
+        shown = shown || violation.invariant == "I2";
+      }
+    }
+    if (!shown) state.SkipWithError("the planted violation was not found and replayed");
+  }
+  state.counters["nodes"] = static_cast<double>(structure.size());
+  state.counters["I2_s"] = report.shadow.seconds;
+}
+BENCHMARK(BM_VerifySmtPlanted)->Arg(400)->Arg(2000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_VerifySmtAutomatedDriving(benchmark::State& state) {
   prove(state, arb::describe(*arbiter::examples::automatedDrivingGraph()));

@@ -17,6 +17,7 @@
 #include "arbiter/verification/format.hpp"
 #include "arbiter/verification/replay.hpp"
 #include "arbiter/verification/report.hpp"
+#include "arbiter/verification/lint.hpp"
 #include "arbiter/verification/smt.hpp"
 #include "example_graphs.hpp"
 
@@ -307,6 +308,35 @@ TEST(Replay, ShadowCheckUsesTheProofsFavourableInputs) {
   const auto run = ver::runReplay(replay);
   ASSERT_EQ(run.size(), 1u);
   for (const auto& v : run[0].violations) EXPECT_NE(v.invariant, "I2") << v.message;
+}
+
+}  // namespace
+
+namespace {
+
+// A violation in a large graph is found as fast as a proof (docs/performance.md has the
+// figures): the planted chain of plantedStructure shadows the fallback; the SMT engine says so
+// with a counterexample the kernel replays, and lint says L002.
+TEST(Smt, APlantedShadowInALargeRandomGraph) {
+  const auto s = ver::plantedStructure(400, 1);
+  EXPECT_EQ(s[1].name, "Plant.P1");
+  const auto report = ver::verifySmt(s);
+  EXPECT_EQ(report.shadow.verdict, Verdict::Violated) << report.shadow.detail;
+  EXPECT_NE(report.shadow.detail.find("'Plant.P1' is sure to decide"), std::string::npos) << report.shadow.detail;
+  for (const auto& c : report.results) {
+    if (c.id == "I2") {
+      ASSERT_EQ(c.verdict, Verdict::Violated);
+      ASSERT_TRUE(c.counterexample);
+      const auto run = ver::runReplay(ver::replayOf(s, c));
+      bool shown = false;
+      for (const auto& v : run.front().violations) shown = shown || v.invariant == "I2";
+      EXPECT_TRUE(shown);
+    } else if (c.id != "I6") {
+      EXPECT_EQ(c.verdict, Verdict::Holds) << c.id << ": " << c.detail;  // nothing else is broken
+    }
+  }
+  const auto unplanted = ver::verifySmt(ver::randomStructure(400, 1));
+  EXPECT_TRUE(unplanted.allHold());
 }
 
 }  // namespace

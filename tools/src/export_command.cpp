@@ -65,7 +65,9 @@ std::string usage() {
       "usage: arbiter export --format FORMAT (GRAPH.json | --example NAME) [-o FILE]\n\n"
       "Writes the graph in FORMAT to FILE (default: standard output). --example takes a graph of\n"
       "PAPER.md instead of a file: 'experiment' or 'automated-driving', or 'random:N[:SEED]', a\n"
-      "reproducible random well-formed graph of about N behaviors (for benchmarks).\n\nformats:\n";
+      "reproducible random well-formed graph of about N behaviors (for benchmarks), or\n"
+      "'planted:N[:SEED]', the same graph with a chain planted as the root's first option that\n"
+      "shadows the fallback (priority > random > sequence > priority > random > last resort).\n\nformats:\n";
   for (const auto& f : formats()) text += "  " + std::string(f.name) + std::string(8 - std::string(f.name).size(), ' ') + f.description + "\n";
   text += "\nexit: 0 written, 2 bad input or usage\n";
   return text;
@@ -115,21 +117,24 @@ int runExport(tools::Args args) {
       structure = arb::describe(*arbiter::examples::experimentGraph());
     } else if (example == "automated-driving") {
       structure = arb::describe(*arbiter::examples::automatedDrivingGraph());
-    } else if (example.rfind("random:", 0) == 0) {
-      // random:N[:SEED]: a reproducible random well-formed graph of about N behaviors
-      const auto rest = example.substr(7);
+    } else if (example.rfind("random:", 0) == 0 || example.rfind("planted:", 0) == 0) {
+      // random:N[:SEED]: a reproducible random well-formed graph of about N behaviors;
+      // planted:N[:SEED]: the same with a shadowing chain planted as the root's first option
+      const bool planted = example[0] == 'p';
+      const auto rest = example.substr(planted ? 8 : 7);
       const auto colon = rest.find(':');
       try {
         const auto n = std::stoul(rest.substr(0, colon));
         const auto seed = colon == std::string::npos ? 1ul : std::stoul(rest.substr(colon + 1));
         if (n < 2) throw std::invalid_argument("n");
-        structure = ver::randomStructure(n, seed);
+        structure = planted ? ver::plantedStructure(n, seed) : ver::randomStructure(n, seed);
       } catch (const std::exception&) {
-        std::cerr << "arbiter export: --example random:N[:SEED] needs N >= 2 and an integer seed\n";
+        std::cerr << "arbiter export: --example random:N[:SEED] and planted:N[:SEED] need N >= 2 and an integer seed\n";
         return tools::kExitBadInput;
       }
     } else {
-      std::cerr << "arbiter export: unknown example '" << example << "' (experiment, automated-driving, random:N[:SEED])\n";
+      std::cerr << "arbiter export: unknown example '" << example
+                << "' (experiment, automated-driving, random:N[:SEED], planted:N[:SEED])\n";
       return tools::kExitBadInput;
     }
   } else {

@@ -250,4 +250,73 @@ arb::GraphStructure randomStructure(std::size_t behaviors, std::uint64_t seed) {
   return s;
 }
 
+arb::GraphStructure withSubtree(const arb::GraphStructure& s, std::int32_t parent, std::size_t position,
+                                const arb::GraphStructure& subtree) {
+  // Walk both trees in pre-order with one work list; entries of `subtree` are marked.
+  struct Work {
+    bool inserted;
+    std::int32_t node;
+    std::int32_t parent;  // in the result
+  };
+  arb::GraphStructure out;
+  std::vector<Work> work{{false, 0, -1}};
+  while (!work.empty()) {
+    const auto w = work.back();
+    work.pop_back();
+    const auto& from = w.inserted ? subtree : s;
+    arb::NodeInfo n = from[static_cast<std::size_t>(w.node)];
+    const auto index = static_cast<std::int32_t>(out.size());
+    n.parent = w.parent;
+    n.children.clear();
+    if (w.parent >= 0) {
+      auto& p = out[static_cast<std::size_t>(w.parent)];
+      n.indexInParent = static_cast<std::int32_t>(p.children.size());
+      n.depth = p.depth + 1;
+      p.children.push_back(index);
+    } else {
+      n.indexInParent = -1;
+      n.depth = 0;
+    }
+    out.push_back(n);
+    std::vector<Work> options;
+    for (const auto c : from[static_cast<std::size_t>(w.node)].children) options.push_back({w.inserted, c, index});
+    if (!w.inserted && w.node == parent) {
+      options.insert(options.begin() + static_cast<std::ptrdiff_t>(std::min(position, options.size())), Work{true, 0, index});
+    }
+    for (auto it = options.rbegin(); it != options.rend(); ++it) work.push_back(*it);
+  }
+  arb::validateStructure(out);
+  return out;
+}
+
+arb::GraphStructure plantedStructure(std::size_t behaviors, std::uint64_t seed) {
+  // Plant.P1 > Plant.R1 > Plant.S1 > Plant.P2 > Plant.R2 > Plant.LR, and after the chain at every
+  // level one behavior (a sequence's second step, an option scanned or drawn after it). Built
+  // by children lists; withSubtree emits it in pre-order.
+  const arb::NodeKind kinds[] = {arb::NodeKind::Priority, arb::NodeKind::Random, arb::NodeKind::Sequence,
+                                 arb::NodeKind::Priority, arb::NodeKind::Random};
+  const char* names[] = {"Plant.P1", "Plant.R1", "Plant.S1", "Plant.P2", "Plant.R2"};
+  arb::GraphStructure plant;
+  const auto add = [&](arb::NodeKind kind, const std::string& name, std::int32_t parent) {
+    arb::NodeInfo n;
+    n.kind = kind;
+    n.name = name;
+    n.parent = parent;
+    n.seed = 17 + plant.size();
+    const auto index = static_cast<std::int32_t>(plant.size());
+    if (parent >= 0) {
+      auto& p = plant[static_cast<std::size_t>(parent)];
+      n.indexInParent = static_cast<std::int32_t>(p.children.size());
+      p.children.push_back(index);
+    }
+    plant.push_back(n);
+    return index;
+  };
+  std::vector<std::int32_t> level;
+  for (std::size_t k = 0; k < 5; ++k) level.push_back(add(kinds[k], names[k], k == 0 ? -1 : level[k - 1]));
+  plant[static_cast<std::size_t>(add(arb::NodeKind::Behavior, "Plant.LR", level[4]))].contracts = arb::Contracts::lastResort();
+  for (std::size_t k = 5; k-- > 0;) add(arb::NodeKind::Behavior, "Plant.b" + std::to_string(k + 1), level[k]);
+  return withSubtree(randomStructure(behaviors, seed), 0, 0, plant);
+}
+
 }  // namespace arbiter::verification

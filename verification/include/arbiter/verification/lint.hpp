@@ -70,4 +70,15 @@ namespace arbiter::verification {
 /// ending in a last-resort SafeStop.
 arb::GraphStructure randomStructure(std::size_t behaviors, std::uint64_t seed);
 
+/// randomStructure with one defect planted: a new first option of the root, a chain priority >
+/// random > sequence > priority > random > last resort (7 levels with the root), each level with
+/// one more behavior beside it. The last resort makes every level sure to decide from the
+/// initial state, so the fallback is shadowed (I2) and lint reports L002.
+arb::GraphStructure plantedStructure(std::size_t behaviors, std::uint64_t seed);
+
+/// `structure` with `subtree` (a structure of its own, root first) inserted as option
+/// `position` of node `parent`; the result is in pre-order again.
+arb::GraphStructure withSubtree(const arb::GraphStructure& structure, std::int32_t parent, std::size_t position,
+                                const arb::GraphStructure& subtree);
+
 }  // namespace arbiter::verification
