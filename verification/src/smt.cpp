@@ -893,6 +893,8 @@ struct Checker {
   const std::vector<z3::expr>& base;  // step, Inv and (if assumed) the contracts
   const EncodingOptions& options;
   std::optional<z3::solver> incremental;  // concrete checks while shrinking, made on first use
+  std::optional<arb::AbstractGraph> kernel;  // the real kernel, for shrinking, made on first use
+  std::optional<Counterexample> unshrunk;    // the last model before shrinking
 
   z3::solver& solver() {
     if (!incremental) {
@@ -930,14 +932,24 @@ struct Checker {
     return sat;
   }
 
-  /// Greedy shrinking: one input (or the state) at a time towards "nothing happens", kept
-  /// while the violation remains.
-  Counterexample shrink(const z3::expr& violation, Counterexample ce) {
-    if (!holdsFor(violation, ce)) return ce;  // not concrete in doubles: keep the model as is
+  /// Shrinking towards "nothing happens", kept while the violation remains: first the state,
+  /// then the inputs. Input changes are tried in groups, halved where a group loses the
+  /// violation (divide and conquer): O(k log n) solver checks for k inputs that matter among n,
+  /// instead of one check per input (that took half a minute at 400 behaviors).
+  ///
+  /// When the kernel already shows the violation (checkTick on the tick, generators at their
+  /// seeds), the kernel is the oracle: a tick costs microseconds, a solver check of a large
+  /// encoding a tenth of a second. The shrunk tick is then checked once on the encoding, with
+  /// the draws free; if the encoding does not show it, the unshrunk model is kept.
+  Counterexample shrink(const std::string& id, const z3::expr& violation, Counterexample ce) {
+    unshrunk = ce;
+    const bool byKernel = kernelShows(id, ce);
+    if (!byKernel && !holdsFor(violation, ce)) return ce;  // not concrete in doubles: keep the model as is
+    const auto shows = [&](const Counterexample& c) { return byKernel ? kernelShows(id, c) : holdsFor(violation, c); };
     const auto tryChange = [&](const std::function<void(Counterexample&)>& change) {
       Counterexample candidate = ce;
       change(candidate);
-      if (holdsFor(violation, candidate)) ce = std::move(candidate);
+      if (shows(candidate)) ce = std::move(candidate);
     };
     const auto& s = enc.s_;
     tryChange([&](Counterexample& c) {
@@ -946,18 +958,51 @@ struct Checker {
     });
     tryChange([&](Counterexample& c) { c.state.activeSince.assign(s.size(), 0.0); });
     tryChange([&](Counterexample& c) { c.time = 0.0; });
+    using Change = std::function<void(Counterexample&)>;
+    std::vector<Change> changes;
     for (std::size_t i = 0; i < s.size(); ++i) {
+      const auto& v = ce.inputs.nodes[i];
       if (s[i].kind == arb::NodeKind::Behavior) {
-        tryChange([&](Counterexample& c) { c.inputs.nodes[i].invocation = false; });
-        tryChange([&](Counterexample& c) { c.inputs.nodes[i].commitment = false; });
-        tryChange([&](Counterexample& c) { c.inputs.nodes[i].accepted = true; });
-        tryChange([&](Counterexample& c) { c.inputs.nodes[i].fault = arb::Fault::None; });
+        if (v.invocation) changes.emplace_back([i](Counterexample& c) { c.inputs.nodes[i].invocation = false; });
+        if (v.commitment) changes.emplace_back([i](Counterexample& c) { c.inputs.nodes[i].commitment = false; });
+        if (!v.accepted) changes.emplace_back([i](Counterexample& c) { c.inputs.nodes[i].accepted = true; });
+        if (v.fault != arb::Fault::None) changes.emplace_back([i](Counterexample& c) { c.inputs.nodes[i].fault = arb::Fault::None; });
       }
-      if (!std::isfinite(ce.inputs.nodes[i].cost) || ce.inputs.nodes[i].cost != 0.0) {
-        tryChange([&](Counterexample& c) { c.inputs.nodes[i].cost = 0.0; });
-      }
+      if (!std::isfinite(v.cost) || v.cost != 0.0) changes.emplace_back([i](Counterexample& c) { c.inputs.nodes[i].cost = 0.0; });
     }
+    const std::function<void(std::size_t, std::size_t)> reduce = [&](std::size_t lo, std::size_t hi) {
+      if (lo >= hi) return;
+      Counterexample candidate = ce;
+      for (std::size_t k = lo; k < hi; ++k) changes[k](candidate);
+      if (shows(candidate)) {
+        ce = std::move(candidate);
+        return;
+      }
+      if (hi - lo == 1) return;
+      const auto mid = lo + (hi - lo) / 2;
+      reduce(lo, mid);
+      reduce(mid, hi);
+    };
+    reduce(0, changes.size());
+    if (byKernel) ce.randomPicks.assign(s.size(), -1);  // the kernel drew from the seeds: picks free
     return ce;
+  }
+
+  /// Does the real kernel show a violation of invariant `id` in the tick `ce`?
+  bool kernelShows(const std::string& id, const Counterexample& ce) {
+    if (!kernel) kernel.emplace(buildReplayGraph(enc.s_), arb::abstractVerifier());
+    try {
+      kernel->restore(ce.state);
+      auto inputs = ce.inputs;
+      inputs.nodes.resize(enc.s_.size());
+      (void)kernel->tick(inputs, arb::Time{ce.time});
+    } catch (const std::exception&) {
+      return false;
+    }
+    for (const auto& v : checkTick(enc.s_, ce.state, kernel->trace())) {
+      if (v.invariant == id) return true;
+    }
+    return false;
   }
 
   void run(CheckResult& result, const std::vector<Named>& violations, bool expectSat = false) {
@@ -990,6 +1035,7 @@ struct Checker {
       return;
     }
     Counterexample ce = enc.extract(query.get_model());
+    if (options.shrink) ce = shrink(result.id, violation, ce);
     if (!isIdle(ce.state)) {
       // Prefer a counterexample from the initial state (nothing active): it is reachable, and
       // shrinking, which resets the state first, cannot always get there from another model.
@@ -997,20 +1043,31 @@ struct Checker {
       for (const auto& e : base) fromStart.add(e);
       fromStart.add(violation);
       fromStart.add(enc.idleState());
-      if (fromStart.check() == z3::sat) ce = enc.extract(fromStart.get_model());
+      if (fromStart.check() == z3::sat) {
+        ce = enc.extract(fromStart.get_model());
+        if (options.shrink) ce = shrink(result.id, violation, ce);
+      }
     }
-    if (options.shrink) ce = shrink(violation, ce);
-    // Describe the (shrunk) violation from a model of the concrete tick.
-    auto& solver = this->solver();
-    solver.push();
-    solver.add(enc.fix(ce));
-    solver.add(violation);
-    if (solver.check() == z3::sat) {
-      const auto model = solver.get_model();
-      ce.detail = describeViolation(model, violations, result.nodes);
-      ce.randomSelections = enc.randomSelections(model);
+    // Describe the (shrunk) violation from a model of the concrete tick; this also confirms a
+    // tick shrunk with the kernel as the oracle on the encoding (else the model is kept).
+    const auto describe = [&](Counterexample& c) {
+      auto& solver = this->solver();
+      solver.push();
+      solver.add(enc.fix(c));
+      solver.add(violation);
+      const bool shown = solver.check() == z3::sat;
+      if (shown) {
+        const auto model = solver.get_model();
+        c.detail = describeViolation(model, violations, result.nodes);
+        c.randomSelections = enc.randomSelections(model);
+      }
+      solver.pop();
+      return shown;
+    };
+    if (!describe(ce) && unshrunk) {
+      ce = *unshrunk;
+      describe(ce);
     }
-    solver.pop();
     result.verdict = CheckResult::Verdict::Violated;
     result.detail = ce.detail;
     result.counterexample = std::move(ce);
@@ -1250,7 +1307,7 @@ VerifyReport verifySmt(const arb::GraphStructure& structure, const EncodingOptio
   report.encodeSeconds = since(t0);
   report.variables = enc.variableCount();
   report.assertions = enc.step.size() + enc.invariant.size() + enc.contracts.size();
-  Checker checker{ctx, enc, base, options, {}};
+  Checker checker{ctx, enc, base, options, {}, {}, {}};
 
   const auto row = [&](const char* id, const char* title) -> CheckResult& {
     report.results.push_back(CheckResult{id, title, CheckResult::Verdict::NotChecked, "smt", 0.0, {}, {}, {}});
