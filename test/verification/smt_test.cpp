@@ -340,3 +340,19 @@ TEST(Smt, APlantedShadowInALargeRandomGraph) {
 }
 
 }  // namespace
+
+namespace {
+
+// Bug: a row "not checked" (the solver answered unknown) counted as holding in allHold(), so
+// the command said "all invariants hold" and exited 0 for a claim nobody established.
+TEST(Smt, NotCheckedIsNotHolds) {
+  ver::VerifyReport report;
+  report.results.push_back({"I1", "never no decision", Verdict::Holds, "smt", 0.0, {}, {}, {}});
+  report.results.push_back({"I6", "lifecycle", Verdict::NotChecked, "tests", 0.0, {}, {}, {}});
+  EXPECT_TRUE(report.allHold());  // I6 is no SMT claim
+  report.results.push_back({"I2", "fallback", Verdict::NotChecked, "smt", 0.0, "the solver answered unknown", {}, {}});
+  EXPECT_FALSE(report.allHold());
+  EXPECT_FALSE(report.anyViolated());
+}
+
+}  // namespace

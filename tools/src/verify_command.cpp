@@ -188,7 +188,7 @@ int runSpinEngine(const std::string& graphPath, const arbiter::arbitration::Grap
   const bool established = smt ? smt->allHold() && smt->shadow.verdict == ver::CheckResult::Verdict::Holds
                                : result.notChecked.empty();
   const bool ok = allPassed && agree && !ver::hasErrors(findings) && established && result.notShadowed != ver::SpinClaim::Violated;
-  const bool violated = !allPassed || !agree || ver::hasErrors(findings) || (smt && !smt->allHold()) ||
+  const bool violated = !allPassed || !agree || ver::hasErrors(findings) || (smt && smt->anyViolated()) ||
                         result.notShadowed == ver::SpinClaim::Violated;
   std::cout << '\n'
             << (ok ? "all invariants hold"
@@ -300,15 +300,23 @@ int runVerify(tools::Args args) {
                 << r.engine << std::setw(10) << (r.engine == "smt" ? seconds(r.seconds) : "-")
                 << (files[i].empty() ? "-" : files[i]) << '\n';
     }
+    if (report.shadow.verdict == ver::CheckResult::Verdict::Holds) std::cout << "\nI2 " << report.shadow.detail << '\n';
     for (std::size_t i = 0; i < report.results.size(); ++i) {
       const auto& r = report.results[i];
+      if (r.verdict == ver::CheckResult::Verdict::NotChecked && r.engine == "smt") {
+        std::cout << '\n' << r.id << " (" << r.title << "): not checked: " << r.detail << '\n';
+      }
       if (r.verdict != ver::CheckResult::Verdict::Violated) continue;
       std::cout << '\n' << r.id << " (" << r.title << "): " << r.detail << '\n';
       if (!replayed[i].empty()) std::cout << "  replay: " << replayed[i] << '\n';
     }
     if (engine == "smt") {
       const bool ok = report.allHold() && !ver::hasErrors(findings);
-      std::cout << '\n' << (ok ? "all invariants hold" : "verification FAILED") << '\n';
+      std::cout << '\n'
+                << (ok ? "all invariants hold"
+                    : report.anyViolated() || ver::hasErrors(findings) ? "verification FAILED"
+                                                                         : "NOT ESTABLISHED: a claim was not checked (see above)")
+                << '\n';
     }
   }
   if (engine == "all") {

@@ -77,6 +77,14 @@ std::string verifyJson(const arb::GraphStructure& structure, const std::vector<F
     checks.push_back(j);
   }
   doc["checks"] = checks;
+  Json shadow;
+  shadow["verdict"] = report.shadow.verdict == CheckResult::Verdict::Holds      ? "holds"
+                      : report.shadow.verdict == CheckResult::Verdict::Violated ? "violated"
+                                                                                : "notChecked";
+  shadow["classes"] = report.shadow.classes;
+  shadow["witnessesCheckedInTheKernel"] = report.shadow.witnessesChecked;
+  shadow["detail"] = report.shadow.detail;
+  doc["I2NotShadowed"] = shadow;
   return doc.dump(2) + "\n";
 }
 

@@ -94,11 +94,21 @@ struct VerifyReport {
   double encodeSeconds = 0.0;
   std::size_t variables = 0;
   std::size_t assertions = 0;
+  /// Every claim of the engine holds. A claim "not checked" (the solver answered unknown, or
+  /// the engines disagreed) is no "holds"; only I6, which is no SMT claim (engine "tests"), is
+  /// left out.
   [[nodiscard]] bool allHold() const noexcept {
     for (const auto& r : results) {
-      if (r.verdict == CheckResult::Verdict::Violated) return false;
+      if (r.verdict != CheckResult::Verdict::Holds && r.engine != "tests") return false;
     }
     return true;
+  }
+  /// Some claim is violated (as opposed to not checked).
+  [[nodiscard]] bool anyViolated() const noexcept {
+    for (const auto& r : results) {
+      if (r.verdict == CheckResult::Verdict::Violated) return true;
+    }
+    return false;
   }
 };
 
