@@ -5,12 +5,17 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "arbiter/verification/lint.hpp"
 #include "arbiter/verification/replay.hpp"
 #include "arbiter/verification/shadow.hpp"
 #include "arbiter/verification/smt.hpp"
+#include "adversarial_examples.hpp"
+#include "arbiter/verification/format.hpp"
 #include "graph_text.hpp"
 
 namespace {
@@ -122,5 +127,31 @@ INSTANTIATE_TEST_SUITE_P(
              "and rejected aborts; not in control: B not invocable"},
         Case{"P(S(LR!), F!)", true, "a one-step sequence of a last resort"},
         Case{"P(A, F{inv,trusted,nothrow,never})", false, "a fallback that never commits is still selected"}));
+
+}  // namespace
+
+namespace {
+
+const std::filesystem::path kGraphs = std::filesystem::path(ARBITER_SOURCE_DIR) / "examples" / "graphs";
+
+TEST(AdversarialExamples, FilesAreTheGraphsAndTheVerdictsHold) {
+  const bool update = std::getenv("ARBITER_UPDATE_EXAMPLES") != nullptr;
+  for (const auto& g : arbiter::test::adversarialExamples()) {
+    SCOPED_TRACE(g.file + ": " + g.why);
+    const auto path = kGraphs / g.file;
+    const auto text = ver::writeGraph(g.structure);
+    if (update) std::ofstream(path, std::ios::binary) << text;
+    ASSERT_TRUE(std::filesystem::exists(path)) << "run with ARBITER_UPDATE_EXAMPLES=1 to write it";
+    EXPECT_EQ(ver::readText(path), text) << "regenerate with ARBITER_UPDATE_EXAMPLES=1";
+    const auto report = ver::verifySmt(g.structure);
+    EXPECT_EQ(report.shadow.verdict, g.shadowed ? Verdict::Violated : Verdict::Holds) << report.shadow.detail;
+    std::vector<std::string> found;
+    for (const auto& f : ver::lint(g.structure)) found.push_back(f.id);
+    for (const auto& id : g.lint) EXPECT_NE(std::find(found.begin(), found.end(), id), found.end()) << id;
+    if (!g.shadowed) {
+      EXPECT_EQ(std::find(found.begin(), found.end(), "L002"), found.end());
+    }
+  }
+}
 
 }  // namespace

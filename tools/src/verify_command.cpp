@@ -119,7 +119,8 @@ int runSpinEngine(const std::string& graphPath, const arbiter::arbitration::Grap
                                : r.checkedTogether ? "(with all)"
                                                    : seconds(r.seconds);
       std::cout << std::left << std::setw(28) << m.name << std::setw(34) << r.property << std::setw(11) << verdict
-                << std::setw(9) << r.states << std::setw(13) << r.transitions << std::setw(12) << time << file << '\n';
+                << std::setw(9) << r.states << std::setw(13) << r.transitions << std::setw(12)
+                << (time.size() >= 12 ? time + " " : time) << file << '\n';
       if (!r.error.empty()) std::cout << "  " << r.error << '\n';
       if (r.bounded) std::cout << "  the search reached pan's depth limit: a bounded check, not a proof\n";
       allPassed = allPassed && r.passed;

@@ -60,10 +60,11 @@ constexpr std::array<std::pair<arb::Selection, const char*>, 9> kSelections{{
     {arb::Selection::SequenceContinue, "sequenceContinue"},
     {arb::Selection::SequenceAdvance, "sequenceAdvance"},
 }};
-constexpr std::array<std::pair<arb::ContractViolation, const char*>, 3> kViolations{{
+constexpr std::array<std::pair<arb::ContractViolation, const char*>, 4> kViolations{{
     {arb::ContractViolation::NotInvocable, "notInvocable"},
     {arb::ContractViolation::Committed, "committed"},
     {arb::ContractViolation::Threw, "threw"},
+    {arb::ContractViolation::CostNotFinite, "costNotFinite"},
 }};
 
 template <typename E, std::size_t N>
