@@ -1,15 +1,31 @@
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <exception>
 #include <unordered_set>
 
 #include "arbiter/geometry/lanelet2.hpp"
-#include "traffic_rules.hpp"
+#include "vehicle_rules.hpp"
 #include "xml_util.hpp"
 
 namespace arbiter::geometry {
 
 namespace detail {
+std::optional<double> signSpeed(std::string_view sign) {
+  // German speed signs (StVO): 274-NN limits to NN km/h; 274 alone is read as 30 km/h, as
+  // Lanelet2's German rules do; 274.1 starts a 30 zone; 310 is a town entrance (50 km/h).
+  std::string s(sign);
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (s.rfind("de", 0) == 0) s.erase(0, 2);
+  if (s == "274" || s == "274.1" || s == "274_1") return 30.0 / 3.6;
+  if (s == "310") return 50.0 / 3.6;
+  if (s.rfind("274-", 0) == 0 || s.rfind("274_", 0) == 0) {
+    const auto v = parseNumber<double>(std::string_view(s).substr(4));
+    if (v && *v > 0.0) return *v / 3.6;
+  }
+  return std::nullopt;
+}
+
 std::optional<double> parseSpeed(std::string_view text) {
   std::string_view number = text;
   double factor = 1.0 / 3.6;  // km/h is Lanelet2's default unit
@@ -273,13 +289,31 @@ class Lanelet2Builder {
       }
       e.members[m.role].push_back(m.ref);
     }
+    // The signs it refers to, by their subtype (de205, de301, de274-30, ...).
+    for (Id way : e.members["refers"]) {
+      const auto it = file_.ways.find(way);
+      if (it != file_.ways.end() && tag(it->second.tags, "type") == "traffic_sign") {
+        e.signs.push_back(tag(it->second.tags, "subtype"));
+      }
+    }
     if (e.kind == RegulatoryElement::Kind::SpeedLimit) {
-      if (const std::string s = tag(r.tags, "speed_limit"); !s.empty()) e.speedLimit = detail::parseSpeed(s);
-      // Otherwise a sign way whose subtype is the number (e.g. subtype='30'), as in the example map.
+      for (const char* key : {"speed_limit", "sign_type"}) {
+        if (const std::string s = tag(r.tags, key); !s.empty() && !e.speedLimit) e.speedLimit = detail::parseSpeed(s);
+      }
+      // Otherwise the sign it refers to: a German speed sign (de274-30, de274.1 for a 30 zone,
+      // ...) or a bare number with or without unit (subtype='30').
       for (Id way : e.members["refers"]) {
         if (e.speedLimit) break;
         const auto it = file_.ways.find(way);
-        if (it != file_.ways.end()) e.speedLimit = detail::parseSpeed(tag(it->second.tags, "subtype"));
+        if (it == file_.ways.end()) continue;
+        const std::string subtype = tag(it->second.tags, "subtype");
+        e.speedLimit = detail::signSpeed(subtype);
+        if (!e.speedLimit) e.speedLimit = detail::parseSpeed(subtype);
+      }
+      if (!e.speedLimit) {
+        warning("regulatory element", r.id,
+                "speed limit without a readable value (no speed_limit tag, no known sign); the "
+                "lanelets referring to it keep the default limit");
       }
     }
     if (!ok) return;
@@ -380,7 +414,66 @@ MapLoadResult buildLanelet2Map(const osm::File& file, const Projector& projector
                                const LoadOptions& options, std::vector<LoadIssue> issues) {
   LaneletMap map = Lanelet2Builder(file, projector, options, issues).build();
   if (options.strict && hasErrors(issues)) throw MapLoadError(std::move(issues));
-  return {std::move(map), std::move(issues)};
+  return {std::move(map), std::move(issues), projector.info()};
+}
+
+std::optional<GeoPoint> suggestedOrigin(const osm::File& file) {
+  if (file.nodes.empty()) return std::nullopt;
+  GeoPoint corner{90.0, 180.0};
+  for (const auto& [id, node] : file.nodes) {
+    corner.lat = std::min(corner.lat, node.lat);
+    corner.lon = std::min(corner.lon, node.lon);
+  }
+  return GeoPoint{std::floor(corner.lat * 10.0) / 10.0, std::floor(corner.lon * 10.0) / 10.0};
+}
+
+namespace {
+/// UTM in the origin's zone fits a map if every node projects and none lies more than 4 degrees
+/// from the zone's central meridian (UTM's scale error stays below 0.25 % there).
+bool utmFits(const osm::File& file, const UtmProjector& utm) {
+  for (const auto& [id, node] : file.nodes) {
+    if (std::abs(node.lat) > 84.0) return false;
+    const double offset = std::remainder(node.lon - utm.centralMeridian(), 360.0);
+    if (std::abs(offset) > 4.0) return false;
+    try {
+      (void)utm.forward({node.lat, node.lon});
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+  return true;
+}
+}  // namespace
+
+MapLoadResult buildLanelet2Map(const osm::File& file, const LoadOptions& options,
+                               std::vector<LoadIssue> issues) {
+  const GeoPoint origin = options.origin.value_or(suggestedOrigin(file).value_or(GeoPoint{}));
+  ProjectionKind kind = options.projection;
+  std::optional<UtmProjector> utm;
+  if (kind != ProjectionKind::TransverseMercator && std::abs(origin.lat) <= 84.0) utm.emplace(origin);
+  if (kind == ProjectionKind::Auto) {
+    kind = utm && utmFits(file, *utm) ? ProjectionKind::Utm : ProjectionKind::TransverseMercator;
+  }
+  if (kind == ProjectionKind::Utm) {
+    if (!utm) {
+      issues.push_back({LoadIssue::Severity::Error, file.path, "", std::nullopt,
+                        "UTM cannot project around lat " + std::to_string(origin.lat) +
+                            " (outside the UTM band, |lat| <= 84)",
+                        std::nullopt});
+      throw MapLoadError(std::move(issues));
+    }
+    return buildLanelet2Map(file, *utm, options, std::move(issues));
+  }
+  return buildLanelet2Map(file, LocalProjector(origin), options, std::move(issues));
+}
+
+MapLoadResult loadLanelet2(const std::filesystem::path& path, const LoadOptions& options) {
+  std::vector<LoadIssue> issues;
+  const osm::File file = osm::parse(path, issues);
+  if (hasErrors(issues) && file.nodes.empty() && file.ways.empty() && file.relations.empty()) {
+    throw MapLoadError(std::move(issues));
+  }
+  return buildLanelet2Map(file, options, std::move(issues));
 }
 
 MapLoadResult loadLanelet2(const std::filesystem::path& path, const Projector& projector,
