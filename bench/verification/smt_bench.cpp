@@ -54,7 +54,9 @@ void BM_VerifySmtPlanted(benchmark::State& state) {
     bool shown = false;
     for (const auto& r : report.results) {
       if (r.id != "I2" || !r.counterexample) continue;
-      for (const auto& violation : v::runReplay(v::replayOf(structure, r)).front().violations) {
+      // The run is kept: a range-for over a member of runReplay's temporary would dangle.
+      const auto run = v::runReplay(v::replayOf(structure, r));
+      for (const auto& violation : run.front().violations) {
         shown = shown || violation.invariant == "I2";
       }
     }
