@@ -43,8 +43,10 @@ if(TARGET arbiter_verification)
     ARGS verify --engine spin --out spin-relative-out ${graphs}/broken-safestop-drawn.json)
   arbiter_cli_test(verify_all_agree EXIT 0 OUTPUT "I3 +holds +holds +agree.*all invariants hold"
     ARGS verify --engine all --out ${out} ${graphs}/paper-experiment.json)
-  arbiter_cli_test(verify_spin_compositional EXIT 0
-    OUTPUT "compositional \\(one model per arbitrator\\).*UrbanDriving +I3_commitment_respected +holds.*all invariants hold"
+  # SPIN alone does not check I2's "not shadowed": everything it checked holds, yet it must not
+  # say "all invariants hold", and it exits 1.
+  arbiter_cli_test(verify_spin_compositional EXIT 1
+    OUTPUT "compositional \\(one model per arbitrator\\).*UrbanDriving +I3_commitment_respected +holds.*I2 not shadowed: not checked by SPIN.*NOT ESTABLISHED: every property SPIN checked holds"
     ARGS verify --engine spin --out ${out} ${graphs}/paper-automated-driving.json)
   arbiter_cli_test(export_svg EXIT 0 OUTPUT "<svg.*UrbanDriving" ARGS export --format svg --example experiment)
   # The safety report: every layer, a claims table, the counterexamples replayed by the kernel.
@@ -60,6 +62,17 @@ if(TARGET arbiter_verification)
     ARGS report --no-spin --runs 20 --out ${report} ${graphs}/broken-safestop-drawn.json)
   arbiter_cli_test(report_bad_runs EXIT 2 ERROR "--runs needs a count from 1 to 1000000, not 'many'"
     ARGS report --runs many ${graphs}/paper-experiment.json)
+  # Progress of long runs: on a terminal one line on standard error, rewritten in place; nothing
+  # when standard error is not a terminal.
+  find_program(ARBITER_SCRIPT_PROGRAM script)
+  if(ARBITER_SCRIPT_PROGRAM)
+    add_test(NAME cli.verify_progress_on_a_terminal
+      COMMAND ${ARBITER_SCRIPT_PROGRAM} -qec "$<TARGET_FILE:arbiter> verify ${graphs}/planted-400.json --out ${out}" /dev/null)
+    set_tests_properties(cli.verify_progress_on_a_terminal PROPERTIES
+      PASS_REGULAR_EXPRESSION "\rarbiter verify: [0-9]+ s: encoding[^\r]*\r.*verification FAILED")
+  endif()
+  arbiter_cli_test(verify_no_progress_off_a_terminal EXIT 1 ERROR "^$" OUTPUT "verification FAILED"
+    ARGS verify --out ${out} ${graphs}/planted-400.json)
   arbiter_cli_test(verify_unknown_engine EXIT 2 ERROR "unknown engine 'nusmv'" ARGS verify --engine nusmv ${graphs}/paper-experiment.json)
 endif()
 
