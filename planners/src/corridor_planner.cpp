@@ -87,6 +87,80 @@ struct PreviousSolution {
   int steps = 0;
 };
 
+/// Positions along the reference under the hardest braking the planner allows (jerk -maxJerk
+/// down to minAcceleration, then constant until standstill), at every step 0..steps.
+std::vector<double> hardestBraking(const FrenetState& start, const VehicleParameters& vehicle,
+                                   const PlannerOptions& options) {
+  std::vector<double> s{start.s};
+  double pos = start.s, v = start.v, a = std::min(start.a, 0.0);
+  constexpr int kSub = 20;  // sub-steps per planner step
+  const double dt = options.stepTime / kSub;
+  for (int k = 0; k < options.steps; ++k) {
+    for (int j = 0; j < kSub && v > 0.0; ++j) {
+      a = std::max(vehicle.minAcceleration, a - vehicle.maxJerk * dt);
+      const double dv = std::max(-v, a * dt);
+      pos += (v + 0.5 * dv) * dt;
+      v += dv;
+    }
+    s.push_back(pos);
+  }
+  return s;
+}
+
+/// Distance to standstill under the hardest braking (beyond the horizon too).
+double stoppingDistance(const FrenetState& start, const VehicleParameters& vehicle, const PlannerOptions& options) {
+  PlannerOptions longer = options;
+  longer.steps = 1000;  // 100 s: every start speed the planner accepts stops within it
+  return hardestBraking(start, vehicle, longer).back() - start.s;
+}
+
+std::string fixed1(double x) {
+  const double r = std::round(x * 10.0) / 10.0;
+  std::string t = std::to_string(r);
+  return t.substr(0, t.find('.') + 2);
+}
+
+/// When Ipopt finds no trajectory, names a hard constraint that no trajectory can meet, if the
+/// hardest braking shows one: a stop object too close, or a leader that even the hardest braking
+/// comes closer to than the standstill distance. Empty when braking explains nothing.
+std::string explainInfeasibleBraking(const detail::NlpSetup& setup, const CorridorProblem& problem) {
+  const auto& vehicle = setup.vehicle;
+  const auto& options = setup.options;
+  const auto& start = setup.start;
+  const std::string limits = "braking at the planner's limits (" + fixed1(vehicle.minAcceleration) + " m/s^2, jerk " +
+                             fixed1(vehicle.maxJerk) + " m/s^3) from " + fixed1(start.v * 3.6) + " km/h";
+  const double halfLength = 0.5 * vehicle.length;
+  for (const auto& stop : problem.stops) {
+    const double sStop = setup.grid->arcLength(stop.position);
+    if (sStop < start.s + halfLength) continue;
+    const double room = sStop - options.stopMargin - halfLength - start.s;
+    const double needed = stoppingDistance(start, vehicle, options);
+    if (needed > room + 1e-3) {
+      return "cannot stop before the stop object '" + stop.id + "': " + limits + " needs " + fixed1(needed) +
+             " m, and the ego's front may go only " + fixed1(std::max(0.0, room)) + " m (to " +
+             fixed1(options.stopMargin) + " m before it)";
+    }
+  }
+  const auto braking = hardestBraking(start, vehicle, options);
+  for (std::size_t l = 0; l < setup.leaderRear.size(); ++l) {
+    const auto& rear = setup.leaderRear[l];
+    for (std::size_t k = 0; k < rear.size() && k < braking.size(); ++k) {
+      const double gap = rear[k] - braking[k] - halfLength;
+      if (gap < options.standstillDistance - 1e-3) {
+        const std::string id = l < problem.leaders.size() ? problem.leaders[l].id : std::to_string(l);
+        if (k == 0) {
+          return "cannot keep the standstill distance of " + fixed1(options.standstillDistance) + " m to the leader '" +
+                 id + "': it is " + fixed1(std::max(0.0, gap)) + " m ahead of the ego's front already";
+        }
+        return "cannot keep the standstill distance of " + fixed1(options.standstillDistance) + " m to the leader '" +
+               id + "': " + limits + " comes within " + fixed1(std::max(0.0, gap)) + " m of it at " +
+               fixed1(options.stepTime * static_cast<double>(k)) + " s";
+      }
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 struct CorridorPlanner::Impl {
@@ -332,7 +406,9 @@ struct CorridorPlanner::Impl {
     if (!succeeded(status) || !nlp->finalized) {
       result.status = PlanStatus::kSolverFailed;
       result.message = "Ipopt: " + result.ipoptStatusName;
-      if (nlp->finalized) {
+      if (const auto why = explainInfeasibleBraking(nlp->setup(), problem); !why.empty()) {
+        result.message += "; " + why;
+      } else if (nlp->finalized) {
         result.maxConstraintViolation = nlp->maxViolation(nlp->solution.x);
         const auto worst = nlp->worstRows(nlp->solution.x, 1);
         if (!worst.empty()) {

@@ -6,14 +6,18 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "arbiter/planners/corridor_planner.hpp"
 #include "arbiter/planners/scenarios.hpp"
@@ -32,19 +36,24 @@ constexpr const char* kUsage =
     "Plans a 5 s trajectory (50 steps of 0.1 s) through a corridor with the Ipopt corridor\n"
     "planner, checks it with the independent constraint checker and writes an SVG of the\n"
     "corridor, the trajectory (footprints every 0.5 s) and the speed profile.\n"
-    "Default scenario: curved two-lane road (radius 120 m, 50 km/h), leader 35 m ahead at 30 km/h.\n\n"
-    "options:\n"
+    "Default scenario: curved two-lane road (radius 120 m, 50 km/h), leader 35 m ahead at\n"
+    "30 km/h. Units throughout: m, km/h for speeds, m/s^2 for accelerations.\n\n"
+    "options (range in brackets):\n"
     "  --out FILE, -o FILE SVG to write (default plan.svg)\n"
-    "  --radius M          radius of the left curve, 0 = straight (default 120)\n"
-    "  --speed KMH         ego speed (default 50)\n"
-    "  --limit KMH         speed limit (default 50)\n"
-    "  --leader-gap M      centre distance to the leader (default 35)\n"
-    "  --leader-speed KMH  leader speed (default 30)\n"
+    "  --json              print the result as JSON on standard output\n"
+    "  --radius M          radius of the left curve, 0 = straight (default 120) [0, or 55 to 100000]\n"
+    "  --speed KMH         ego speed (default 50) [0 to 144]\n"
+    "  --limit KMH         speed limit (default 50) [1 to 144]\n"
+    "  --leader-gap M      centre distance to the leader (default 35) [5 to 250]\n"
+    "  --leader-speed KMH  leader speed (default 30) [0 to 144]\n"
     "  --no-leader         no leader\n"
-    "  --stop-at M         virtual stop object this far ahead of the ego\n"
-    "  --offset M          ego's lateral offset from its lane centre (left > 0)\n"
+    "  --stop-at M         virtual stop object this far ahead of the ego's centre\n"
+    "                      [2.4 to 250: ahead of the ego's front]\n"
+    "  --offset M          ego's lateral offset from its lane centre, left > 0 [-1.75 to 1.75]\n"
     "  --all-lanes         corridor over both lanes (else only the ego lane)\n"
-    "  --width M           corridor width override (e.g. 1.7 to see an infeasible corridor)\n"
+    "  --width M           corridor width override, e.g. 1.7 to see an infeasible corridor\n"
+    "                      [0.5 to 20]\n"
+    "Numbers are decimal (1.5, 2e1); hexadecimal, inf and nan are refused.\n"
     "exit codes: 0 planned and checked, 1 no feasible trajectory or a check failed, 2 bad usage\n";
 
 struct Frame {
@@ -116,10 +125,15 @@ void writeSvg(std::ostream& svg, const pl::RoadScenario& scenario, const pl::Pla
     const Eigen::Vector2d n(-std::sin(s.heading), std::cos(s.heading));
     svg << polyline(f, {s.position - 1.75 * n, s.position + 1.75 * n}, "stroke=\"#d00\" stroke-width=\"4\"");
   }
+  // Labels stay inside the picture: a label near an edge is anchored at that edge.
   const auto label = [&](const Eigen::Vector2d& at, const std::string& text) {
-    const std::string xy = f.p(at);
-    svg << "<text x=\"" << xy.substr(0, xy.find(',')) << "\" y=\"" << xy.substr(xy.find(',') + 1)
-        << "\" font-size=\"11\" text-anchor=\"middle\">" << text << "</text>\n";
+    const double x = f.left + (at.x() - minX) * scale, y = f.top + (maxY - at.y()) * scale;
+    const double halfText = 3.2 * static_cast<double>(text.size());  // font-size 11: about 6.4 px a character
+    const char* anchor = x - halfText < 2.0 ? "start" : x + halfText > width - 2.0 ? "end" : "middle";
+    const double ax = anchor[0] == 's' ? std::max(x, 2.0) : anchor[0] == 'e' ? std::min(x, width - 2.0) : x;
+    std::ostringstream xy;  // a stream of its own: the SVG stream's number format stays as it is
+    xy << std::fixed << std::setprecision(1) << "x=\"" << ax << "\" y=\"" << y << '"';
+    svg << "<text " << xy.str() << " font-size=\"11\" text-anchor=\"" << anchor << "\">" << text << "</text>\n";
   };
   if (result.trajectory) {
     const auto& pts = result.trajectory->points;
@@ -154,9 +168,15 @@ void writeSvg(std::ostream& svg, const pl::RoadScenario& scenario, const pl::Pla
   // Speed profile.
   const double plotLeft = 70.0, plotWidth = width - 110.0;
   const double tMax = 5.0;
-  double vMax = problem.ego.speed;
-  for (double v : problem.speedObjective) vMax = std::max(vMax, v);
-  vMax = std::ceil((vMax + 1.0) / 5.0) * 5.0;
+  constexpr double kKmh = 3.6;  // the plot shows speeds in km/h, as the command line does
+  double vMax = problem.ego.speed * kKmh;
+  for (double v : problem.speedObjective) vMax = std::max(vMax, v * kKmh);
+  for (const auto& l : problem.leaders) vMax = std::max(vMax, l.poses.front().speed * kKmh);
+  const double vStep = vMax > 60.0 ? 20.0 : 10.0;
+  vMax = std::ceil((vMax + 1.0) / vStep) * vStep;
+  // The acceleration axis spans the planner's hard bounds, in steps of 2 m/s^2.
+  const double aLow = std::floor(vehicle.minAcceleration / 2.0) * 2.0, aHigh = std::ceil(vehicle.maxAcceleration / 2.0) * 2.0;
+  const auto accelToPlot = [&](double a) { return (std::clamp(a, aLow, aHigh) - aLow) / (aHigh - aLow) * vMax; };
   const auto px = [&](double t, double v) {
     std::ostringstream s;
     s << std::fixed << std::setprecision(1) << plotLeft + t / tMax * plotWidth << ','
@@ -169,7 +189,7 @@ void writeSvg(std::ostream& svg, const pl::RoadScenario& scenario, const pl::Pla
     svg << "<text x=\"" << plotLeft + t / tMax * plotWidth - 4 << "\" y=\"" << plotTop + plotHeight + 18 << "\">" << t
         << "</text>\n";
   }
-  for (double v = 0.0; v <= vMax + 1e-9; v += 5.0) {
+  for (double v = 0.0; v <= vMax + 1e-9; v += vStep) {
     svg << "<text x=\"" << plotLeft - 30 << "\" y=\"" << plotTop + plotHeight - v / vMax * plotHeight + 4 << "\">"
         << v << "</text>\n"
         << "<line x1=\"" << plotLeft << "\" x2=\"" << plotLeft + plotWidth << "\" y1=\""
@@ -177,19 +197,19 @@ void writeSvg(std::ostream& svg, const pl::RoadScenario& scenario, const pl::Pla
         << "\" stroke=\"#eee\"/>\n";
   }
   svg << "<text x=\"" << plotLeft + plotWidth / 2 - 20 << "\" y=\"" << plotTop + plotHeight + 38 << "\">time [s]</text>\n"
-      << "<text x=\"15\" y=\"" << plotTop - 10 << "\">speed [m/s]: ego (red), speed limit (blue dashed), leader (orange dashed); "
+      << "<text x=\"15\" y=\"" << plotTop - 10 << "\">speed [km/h]: ego (red), speed limit (blue dashed), leader (orange dashed); "
          "acceleration [m/s^2] (green, right axis)</text>\n";
-  for (int a = -4; a <= 4; a += 2) {
-    svg << "<text x=\"" << plotLeft + plotWidth + 6 << "\" y=\"" << plotTop + plotHeight - (a + 4.0) / 8.0 * plotHeight + 4
+  for (double a = aLow; a <= aHigh + 1e-9; a += 2.0) {
+    svg << "<text x=\"" << plotLeft + plotWidth + 6 << "\" y=\"" << plotTop + plotHeight - accelToPlot(a) / vMax * plotHeight + 4
         << "\" fill=\"#2a9d8f\">" << a << "</text>\n";
   }
   if (!problem.speedObjective.empty()) {
-    const double limit = problem.speedObjective.front();
+    const double limit = problem.speedObjective.front() * kKmh;
     svg << "<polyline fill=\"none\" stroke=\"#3a7bd5\" stroke-dasharray=\"6,4\" points=\"" << px(0, limit) << ' '
         << px(tMax, limit) << "\"/>\n";
   }
   for (const auto& l : problem.leaders) {
-    const double v = l.poses.front().speed;
+    const double v = l.poses.front().speed * kKmh;
     svg << "<polyline fill=\"none\" stroke=\"#f4a261\" stroke-dasharray=\"6,4\" points=\"" << px(0, v) << ' '
         << px(tMax, v) << "\"/>\n";
   }
@@ -197,8 +217,8 @@ void writeSvg(std::ostream& svg, const pl::RoadScenario& scenario, const pl::Pla
     std::string speed, accel;
     for (const auto& q : result.trajectory->points) {
       const double t = q.time - problem.ego.time;
-      speed += px(t, q.speed) + ' ';
-      accel += px(t, (q.acceleration + 4.0) / 8.0 * vMax) + ' ';
+      speed += px(t, q.speed * kKmh) + ' ';
+      accel += px(t, accelToPlot(q.acceleration)) + ' ';
     }
     svg << "<polyline fill=\"none\" stroke=\"#e63946\" stroke-width=\"2\" points=\"" << speed << "\"/>\n"
         << "<polyline fill=\"none\" stroke=\"#2a9d8f\" stroke-width=\"1.5\" points=\"" << accel << "\"/>\n";
@@ -206,19 +226,85 @@ void writeSvg(std::ostream& svg, const pl::RoadScenario& scenario, const pl::Pla
   svg << "</svg>\n";
 }
 
+// Decimal numbers only: std::stod also reads hexadecimal ("0x10" is 16), which no user means.
 bool parseNumber(std::string_view text, double& out) {
-  try {
-    std::size_t used = 0;
-    out = std::stod(std::string(text), &used);
-    return used == text.size() && std::isfinite(out);
-  } catch (const std::exception&) {
-    return false;
+  if (text.empty() || text.front() == '+') return false;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, out, std::chars_format::general);
+  return ec == std::errc() && ptr == end && std::isfinite(out);
+}
+
+/// A numeric option: its unit and range as --help states them.
+struct NumericOption {
+  std::string_view name;
+  std::string_view unit;
+  double min, max;
+  bool zeroToo;  ///< 0 is allowed besides [min, max] (a straight road)
+  std::string_view why;
+};
+
+constexpr double kMinRadius = 55.0;  // the road's 160 m arc turns at most 167 degrees: it never crosses itself
+
+constexpr NumericOption kNumeric[] = {
+    {"--radius", "m", kMinRadius, 100000.0, true, " (a smaller radius makes the road cross itself)"},
+    {"--speed", "km/h", 0.0, 144.0, false, " (the vehicle's top speed is 144 km/h)"},
+    {"--limit", "km/h", 1.0, 144.0, false, ""},
+    {"--leader-gap", "m", 5.0, 250.0, false, " (closer, the vehicles overlap)"},
+    {"--leader-speed", "km/h", 0.0, 144.0, false, ""},
+    {"--stop-at", "m", 2.4, 250.0, false, " (the ego's front is 2.4 m ahead of its centre)"},
+    {"--offset", "m", -1.75, 1.75, false, " (inside the ego's lane)"},
+    {"--width", "m", 0.5, 20.0, false, ""},
+};
+
+std::string number(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
+std::string rangeText(const NumericOption& n) {
+  return (n.zeroToo ? "0 or from " : "from ") + number(n.min) + " to " + number(n.max) + " " + std::string(n.unit);
+}
+
+nlohmann::json resultJson(const pl::RoadScenarioOptions& o, const pl::PlanResult& result, double ms,
+                          const std::optional<pl::CheckReport>& report, const std::string& svg) {
+  nlohmann::json scenario = {{"radius_m", o.radius},
+                             {"ego_speed_kmh", o.egoSpeed * 3.6},
+                             {"speed_limit_kmh", o.speedLimit * 3.6},
+                             {"ego_offset_m", o.egoOffset},
+                             {"corridor", o.corridorAllLanes ? "all lanes" : "ego lane"}};
+  if (o.corridorWidth > 0) scenario["corridor_width_m"] = o.corridorWidth;
+  if (o.leader) scenario["leader"] = {{"gap_m", o.leaderGap}, {"speed_kmh", o.leaderSpeed * 3.6}};
+  if (o.stopAt >= 0) scenario["stop_at_m"] = o.stopAt;
+  nlohmann::json out = {{"scenario", scenario},
+                        {"planner",
+                         {{"status", pl::toString(result.status)},
+                          {"ipopt_status", result.ipoptStatusName},
+                          {"iterations", result.iterations},
+                          {"time_ms", ms},
+                          {"cost", result.cost},
+                          {"message", result.message}}},
+                        {"svg", svg}};
+  if (report) {
+    const auto& last = result.trajectory->points.back();
+    out["check"] = {{"ok", report->ok()},
+                    {"violations", report->violations},
+                    {"min_bound_clearance_m", report->minBoundClearance},
+                    {"max_lateral_acceleration_mps2", report->maxLateralAcceleration}};
+    if (std::isfinite(report->minLeaderDistance)) out["check"]["min_leader_distance_m"] = report->minLeaderDistance;
+    out["at_horizon_end"] = {{"time_s", last.time - result.trajectory->points.front().time},
+                             {"speed_kmh", last.speed * 3.6},
+                             {"acceleration_mps2", last.acceleration}};
+  } else {
+    out["check"] = nullptr;
   }
+  return out;
 }
 
 int runPlan(arbiter::tools::Args args) {
   pl::RoadScenarioOptions o = pl::curvedTwoLaneWithLeader();
   std::string out = "plan.svg";
+  bool json = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string_view arg = args[i];
     if (arg == "--help" || arg == "-h") {
@@ -227,39 +313,39 @@ int runPlan(arbiter::tools::Args args) {
     }
     if (arg == "--no-leader") { o.leader = false; continue; }
     if (arg == "--all-lanes") { o.corridorAllLanes = true; continue; }
+    if (arg == "--json") { json = true; continue; }
+    const bool takesValue = arg == "--out" || arg == "-o" ||
+                            std::any_of(std::begin(kNumeric), std::end(kNumeric), [&](const auto& n) { return n.name == arg; });
+    if (!takesValue) {
+      std::cerr << "arbiter plan: unknown option '" << arg << "' (see --help)\n";
+      return kExitBadInput;
+    }
     if (i + 1 >= args.size()) {
-      std::cerr << "arbiter plan: unknown option or missing value: '" << arg << "' (see --help)\n";
+      std::cerr << "arbiter plan: " << arg << " needs a value (see --help)\n";
       return kExitBadInput;
     }
     const std::string_view value = args[++i];
     if (arg == "--out" || arg == "-o") { out = std::string(value); continue; }
-    static constexpr std::string_view kNumeric[] = {"--radius", "--speed", "--limit", "--leader-gap",
-                                                    "--leader-speed", "--stop-at", "--offset", "--width"};
-    if (std::find(std::begin(kNumeric), std::end(kNumeric), arg) == std::end(kNumeric)) {
-      std::cerr << "arbiter plan: unknown option '" << arg << "' (see --help)\n";
-      return kExitBadInput;
-    }
+    const auto& option = *std::find_if(std::begin(kNumeric), std::end(kNumeric), [&](const auto& n) { return n.name == arg; });
     double x = 0.0;
     if (!parseNumber(value, x)) {
-      std::cerr << "arbiter plan: " << arg << " needs a number, got '" << value << "'\n";
+      std::cerr << "arbiter plan: " << arg << " needs a decimal number (" << rangeText(option) << "), got '" << value
+                << "'\n";
       return kExitBadInput;
     }
-    if (arg == "--radius" && x >= 0.0) o.radius = x;
-    else if (arg == "--speed" && x >= 0.0) o.egoSpeed = x / 3.6;
-    else if (arg == "--limit" && x > 0.0) o.speedLimit = x / 3.6;
-    else if (arg == "--leader-gap" && x > 0.0) { o.leaderGap = x; o.leader = true; }
-    else if (arg == "--leader-speed" && x >= 0.0) { o.leaderSpeed = x / 3.6; o.leader = true; }
-    else if (arg == "--stop-at" && x > 0.0) o.stopAt = x;
+    if (!((option.zeroToo && x == 0.0) || (x >= option.min && x <= option.max))) {
+      std::cerr << "arbiter plan: " << arg << " must be " << rangeText(option) << option.why << ", got " << value
+                << '\n';
+      return kExitBadInput;
+    }
+    if (arg == "--radius") o.radius = x;
+    else if (arg == "--speed") o.egoSpeed = x / 3.6;
+    else if (arg == "--limit") o.speedLimit = x / 3.6;
+    else if (arg == "--leader-gap") { o.leaderGap = x; o.leader = true; }
+    else if (arg == "--leader-speed") { o.leaderSpeed = x / 3.6; o.leader = true; }
+    else if (arg == "--stop-at") o.stopAt = x;
     else if (arg == "--offset") o.egoOffset = x;
-    else if (arg == "--width" && x > 0.0) o.corridorWidth = x;
-    else {
-      std::cerr << "arbiter plan: unknown option or value out of range: " << arg << ' ' << value << " (see --help)\n";
-      return kExitBadInput;
-    }
-  }
-  if (o.radius > 0.0 && o.radius < 10.0) {
-    std::cerr << "arbiter plan: --radius must be 0 (straight) or at least 10 m\n";
-    return kExitBadInput;
+    else o.corridorWidth = x;
   }
 
   const pl::RoadScenario scenario = pl::makeRoadScenario(o);
@@ -269,29 +355,30 @@ int runPlan(arbiter::tools::Args args) {
   const auto t1 = std::chrono::steady_clock::now();
   const double ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
 
-  std::cout << std::fixed << std::setprecision(2);
-  std::cout << "scenario: " << (o.radius > 0 ? "left curve R=" + std::to_string(static_cast<int>(o.radius)) + " m" : std::string("straight road"))
-            << ", ego " << o.egoSpeed * 3.6 << " km/h, limit " << o.speedLimit * 3.6 << " km/h";
-  if (o.leader) std::cout << ", leader " << o.leaderGap << " m ahead at " << o.leaderSpeed * 3.6 << " km/h";
-  if (o.stopAt > 0) std::cout << ", stop object " << o.stopAt << " m ahead";
-  std::cout << "\nplanner:  " << pl::toString(result.status) << " (Ipopt " << result.ipoptStatusName << ", "
-            << result.iterations << " iterations, " << ms << " ms, cost " << result.cost << ")\n";
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(2);
+  text << "scenario: " << (o.radius > 0 ? "left curve R=" + number(o.radius) + " m" : std::string("straight road"))
+       << ", ego " << o.egoSpeed * 3.6 << " km/h, limit " << o.speedLimit * 3.6 << " km/h";
+  if (o.leader) text << ", leader " << o.leaderGap << " m ahead at " << o.leaderSpeed * 3.6 << " km/h";
+  if (o.stopAt > 0) text << ", stop object " << o.stopAt << " m ahead";
+  text << "\nplanner:  " << pl::toString(result.status) << " (Ipopt " << result.ipoptStatusName << ", "
+       << result.iterations << " iterations, " << ms << " ms, cost " << result.cost << ")\n";
   std::string title = "arbiter plan: ";
   int code = kExitOk;
+  std::optional<pl::CheckReport> report;
   if (result.ok()) {
-    const auto report = pl::checkTrajectory(scenario.problem, planner.vehicle(), planner.options(), *result.trajectory);
+    report = pl::checkTrajectory(scenario.problem, planner.vehicle(), planner.options(), *result.trajectory);
     const auto& last = result.trajectory->points.back();
-    std::cout << "check:    " << (report.ok() ? "all constraints hold" : "VIOLATED") << " (bound clearance "
-              << report.minBoundClearance << " m, max lateral acceleration " << report.maxLateralAcceleration
-              << " m/s^2";
-    if (std::isfinite(report.minLeaderDistance)) std::cout << ", min leader distance " << report.minLeaderDistance << " m";
-    std::cout << ")\n";
-    for (const auto& v : report.violations) std::cout << "  " << v << '\n';
-    std::cout << "at 5 s:   speed " << last.speed << " m/s, acceleration " << last.acceleration << " m/s^2\n";
+    text << "check:    " << (report->ok() ? "all constraints hold" : "VIOLATED") << " (bound clearance "
+         << report->minBoundClearance << " m, max lateral acceleration " << report->maxLateralAcceleration << " m/s^2";
+    if (std::isfinite(report->minLeaderDistance)) text << ", min leader distance " << report->minLeaderDistance << " m";
+    text << ")\n";
+    for (const auto& v : report->violations) text << "  " << v << '\n';
+    text << "at 5 s:   speed " << last.speed * 3.6 << " km/h, acceleration " << last.acceleration << " m/s^2\n";
     title += "trajectory planned (" + std::to_string(result.iterations) + " Ipopt iterations)";
-    if (!report.ok()) code = kExitCheckFailed;
+    if (!report->ok()) code = kExitCheckFailed;
   } else {
-    std::cout << "no trajectory: " << result.message << '\n';
+    text << "no trajectory: " << result.message << '\n';
     title += "no feasible trajectory (" + result.ipoptStatusName + ")";
     code = kExitCheckFailed;
   }
@@ -301,7 +388,11 @@ int runPlan(arbiter::tools::Args args) {
     return kExitBadInput;
   }
   writeSvg(file, scenario, result, planner.vehicle(), title);
-  std::cout << "wrote " << out << '\n';
+  if (json) {
+    std::cout << resultJson(o, result, ms, report, out).dump(2) << '\n';
+  } else {
+    std::cout << text.str() << "wrote " << out << '\n';
+  }
   return code;
 }
 
