@@ -270,7 +270,7 @@ int runVerify(tools::Args args) {
     std::error_code ec;
     std::filesystem::create_directories(outDir, ec);
     const auto file = (std::filesystem::path(outDir) / (stem + "." + r.id + ".replay.json")).string();
-    auto replay = ver::replayOf(structure, r, std::filesystem::absolute(graphPath).string());
+    auto replay = ver::replayOf(structure, r, ver::graphPathForReplay(graphPath, outDir));
     std::ofstream(file) << ver::writeReplay(replay);
     files[i] = file;
     try {

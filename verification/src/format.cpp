@@ -787,6 +787,16 @@ std::string writeReplay(const ReplayFile& replay) {
   return pretty(doc) + "\n";
 }
 
+std::string graphPathForReplay(const std::filesystem::path& graph, const std::filesystem::path& replayDir) {
+  std::error_code ec;
+  const auto absoluteGraph = std::filesystem::weakly_canonical(std::filesystem::absolute(graph), ec);
+  if (ec) return std::filesystem::absolute(graph).string();
+  const auto absoluteDir = std::filesystem::weakly_canonical(std::filesystem::absolute(replayDir), ec);
+  if (ec) return absoluteGraph.string();
+  const auto relative = absoluteGraph.lexically_relative(absoluteDir);
+  return relative.empty() ? absoluteGraph.string() : relative.generic_string();
+}
+
 ReplayFile parseReplay(std::string_view text, const std::string& file, const std::filesystem::path& baseDir) {
   const Json json = parseJson(text, file);
   const At doc(json, "", file);

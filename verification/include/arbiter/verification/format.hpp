@@ -70,6 +70,10 @@ std::string writeReplay(const ReplayFile& replay);
 ReplayFile parseReplay(std::string_view text, const std::string& file = {},
                        const std::filesystem::path& baseDir = {});
 ReplayFile readReplayFile(const std::filesystem::path& path);
+/// The path a replay file in `replayDir` stores for `graph`: relative to `replayDir`, so that the
+/// two files can be moved together (absolute only when no relative path exists, e.g. another
+/// drive).
+std::string graphPathForReplay(const std::filesystem::path& graph, const std::filesystem::path& replayDir);
 
 /// A state with no node in control and the generators at their seeds (G1).
 arb::GraphState initialState(const arb::GraphStructure& structure);
