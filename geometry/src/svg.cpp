@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cstdio>
 #include <set>
+#include <string>
 #include <string_view>
+#include <vector>
 
 namespace arbiter::geometry {
 
@@ -44,6 +46,61 @@ const char* areaFill(std::string_view subtype) {
   if (subtype == "keepout") return "#f0a0a0";
   if (subtype == "exit") return "#f6d58e";
   return "#e8e8e8";
+}
+
+/// One line of the legend: a swatch (fill colour, or a line when `line`) and what it means.
+struct LegendEntry {
+  std::string colour;
+  std::string label;
+  bool line = false;
+};
+
+void addLegend(std::vector<LegendEntry>& legend, LegendEntry entry) {
+  for (const auto& e : legend) {
+    if (e.label == entry.label) return;
+  }
+  legend.push_back(std::move(entry));
+}
+
+/// A round length for the scale bar: 1, 2 or 5 times a power of ten, at most `most` metres.
+double roundLength(double most) {
+  double unit = 1.0;
+  while (unit * 10.0 <= most) unit *= 10.0;
+  while (unit > most && unit > 1e-3) unit /= 10.0;
+  return unit * 5.0 <= most ? unit * 5.0 : unit * 2.0 <= most ? unit * 2.0 : unit;
+}
+
+/// Legend (what each colour means) and scale bar, in the lower left corner, sized in pixels.
+void writeLegendAndScale(std::ostream& out, const std::vector<LegendEntry>& legend, double w, double h, double scale) {
+  const double px = 1.0 / scale, row = 16.0 * px, pad = 6.0 * px, font = 11.0 * px;
+  const double bar = roundLength(0.25 * w);
+  const double boxWidth = 210.0 * px, boxHeight = pad * 2 + row * static_cast<double>(legend.size() + 1);
+  const double x0 = 8.0 * px, y0 = h - 8.0 * px - boxHeight;
+  out << "<g id='legend' font-family='sans-serif' font-size='" << number(font) << "'>\n"
+      << "<rect x='" << number(x0) << "' y='" << number(y0) << "' width='" << number(std::max(boxWidth, bar * 1.0 + 60.0 * px))
+      << "' height='" << number(boxHeight) << "' fill='#ffffff' fill-opacity='0.85' stroke='#909090' stroke-width='"
+      << number(px) << "'/>\n";
+  double y = y0 + pad;
+  for (const auto& e : legend) {
+    if (e.line) {
+      out << "<line x1='" << number(x0 + pad) << "' x2='" << number(x0 + pad + 18.0 * px) << "' y1='"
+          << number(y + 0.5 * row) << "' y2='" << number(y + 0.5 * row) << "' stroke='" << e.colour
+          << "' stroke-width='" << number(3.0 * px) << "'/>\n";
+    } else {
+      out << "<rect x='" << number(x0 + pad) << "' y='" << number(y + 3.0 * px) << "' width='" << number(18.0 * px)
+          << "' height='" << number(10.0 * px) << "' fill='" << e.colour << "' stroke='#606060' stroke-width='"
+          << number(0.5 * px) << "'/>\n";
+    }
+    out << "<text x='" << number(x0 + pad + 24.0 * px) << "' y='" << number(y + 12.0 * px) << "'>" << e.label
+        << "</text>\n";
+    y += row;
+  }
+  // Scale bar: a round length in metres.
+  const double by = y + 0.5 * row;
+  out << "<g id='scale_bar'><line x1='" << number(x0 + pad) << "' x2='" << number(x0 + pad + bar) << "' y1='"
+      << number(by) << "' y2='" << number(by) << "' stroke='#000' stroke-width='" << number(3.0 * px) << "'/>\n"
+      << "<text x='" << number(x0 + pad + bar + 6.0 * px) << "' y='" << number(by + 4.0 * px) << "'>"
+      << (bar >= 1.0 ? std::to_string(static_cast<long long>(bar)) : number(bar)) << " m</text></g>\n</g>\n";
 }
 
 /// Stroke attributes for a bound, by Lanelet2 line type (widths in metres).
@@ -158,10 +215,12 @@ void writeSvg(std::ostream& out, const LaneletMap& map, const SvgOptions& option
   out << "<clipPath id='view'><rect x='0' y='0' width='" << number(w) << "' height='" << number(h)
       << "'/></clipPath>\n<g clip-path='url(#view)'>\n";
 
+  std::vector<LegendEntry> legend;
   out << "<g id='areas' stroke='#909090' stroke-width='0.1'>\n";
   for (const Area& a : map.areas()) {
     for (const Polyline& r : a.outer) {
       if (!visible(r.bounds())) continue;
+      addLegend(legend, {areaFill(a.subtype), "area: " + (a.subtype.empty() ? std::string("other") : a.subtype)});
       out << "<polygon fill='" << areaFill(a.subtype) << "' points='" << frame.points(r.points())
           << "'><title>area " << a.id << " " << a.subtype << "</title></polygon>\n";
     }
@@ -174,12 +233,18 @@ void writeSvg(std::ostream& out, const LaneletMap& map, const SvgOptions& option
     if (!visible(b)) continue;
     bounds.insert(l.leftBoundId);
     bounds.insert(l.rightBoundId);
+    addLegend(legend, {laneletFill(l.subtype, l.vehicleAccess),
+                       l.vehicleAccess && laneletFill(l.subtype, true) == laneletFill("", true)
+                           ? std::string("lanelet (vehicles)")
+                           : "lanelet: " + (l.subtype.empty() ? std::string("no vehicles") : l.subtype)});
     out << "<polygon fill='" << laneletFill(l.subtype, l.vehicleAccess) << "' points='"
         << frame.points(ring(l.left, l.right)) << "'><title>lanelet " << l.id << " " << l.subtype
         << "</title></polygon>\n";
   }
   out << "</g>\n";
   if (options.route != nullptr) {
+    addLegend(legend, {"#3f7fd9", "route, on its path"});
+    addLegend(legend, {"#9cc0ee", "route, a lane change away"});
     out << "<g id='route' stroke='none'>\n";
     for (const RouteLanelet& r : options.route->lanelets()) {
       const DirectedLanelet& d = map.directedAt(r.lanelet);
@@ -201,6 +266,7 @@ void writeSvg(std::ostream& out, const LaneletMap& map, const SvgOptions& option
   for (std::size_t i = 0; i < options.corridors.size(); ++i) {
     const Corridor& c = *options.corridors[i];
     const char* colour = corridorColours[i % 4];
+    addLegend(legend, {colour, "corridor " + std::to_string(i + 1), true});
     out << "<g id='corridor" << i << "' fill='none' stroke='" << colour << "'>\n"
         << "<polygon fill='" << colour << "' fill-opacity='0.18' stroke='none' points='"
         << frame.points(ring(c.left, c.right)) << "'/>\n"
@@ -209,6 +275,19 @@ void writeSvg(std::ostream& out, const LaneletMap& map, const SvgOptions& option
         << "<polyline stroke-width='0.35' stroke-dasharray='2,1.5' points='"
         << frame.points(c.reference.points()) << "'/>\n</g>\n";
   }
+  if (options.rules != nullptr) {
+    addLegend(legend, {"#ff8c00", "conflict: yields here"});
+    addLegend(legend, {"#d02090", "conflict: by traffic light"});
+    addLegend(legend, {"#ffd400", "conflict: priority unknown"});
+    addLegend(legend, {"#ffe94d", "crosswalk crossing"});
+    addLegend(legend, {"#e01010", "stop line: traffic light", true});
+    addLegend(legend, {"#1060e0", "stop line: yield", true});
+    addLegend(legend, {"#101010", "stop line: stop", true});
+  }
+  if (!options.boxes.empty()) addLegend(legend, {"#e03030", "objects"});
+  if (!options.egoBoxes.empty()) addLegend(legend, {"#20b040", "ego"});
+  if (!options.markers.empty()) addLegend(legend, {"#20a020", "start"});
+  if (options.markers.size() > 1) addLegend(legend, {"#d02020", "goal"});
   if (!options.boxes.empty()) {
     out << "<g id='boxes' fill='#e03030' fill-opacity='0.8' stroke='#700000' stroke-width='0.15'>\n";
     for (const OrientedBox& b : options.boxes) {
@@ -240,7 +319,9 @@ void writeSvg(std::ostream& out, const LaneletMap& map, const SvgOptions& option
     if (!line.label.empty()) out << "<title>" << line.label << "</title>";
     out << "</polyline>\n";
   }
-  out << "</g>\n</svg>\n";
+  out << "</g>\n";
+  writeLegendAndScale(out, legend, w, h, scale);
+  out << "</svg>\n";
 }
 
 }  // namespace arbiter::geometry
