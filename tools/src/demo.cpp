@@ -1,4 +1,4 @@
-// `arbiter demo`: runs PAPER.md's experiment graph over the scripted experiment and prints the
+// `arbiter demo`: runs the paper's experiment graph over the scripted experiment and prints the
 // decision of every tick, with the full trace tree whenever the active behavior changes.
 
 #include <iomanip>
@@ -19,11 +19,12 @@ int runDemo(arbiter::tools::Args args) {
   for (const auto arg : args) {
     if (arg == "--help" || arg == "-h") {
       std::cout << "usage: arbiter demo [--all-trees]\n\n"
-                   "Runs the experiment graph of PAPER.md (AutomatedDriving = priority(ParkNearGoal,\n"
-                   "UrbanDriving = cost{FollowEgoLane, ChangeLaneLeft, ChangeLaneRight}, SafeStop)) over\n"
-                   "a scripted version of the paper's experiment and prints each tick's decision; the\n"
-                   "trace tree is printed whenever the active behavior changes (every tick with\n"
-                   "--all-trees).\n";
+                   "Runs the experiment graph of the paper (Orzechowski, Burger and Lauer, IV 2020;\n"
+                   "README.md cites it): AutomatedDriving = priority(ParkNearGoal, UrbanDriving =\n"
+                   "cost{FollowEgoLane, ChangeLaneLeft, ChangeLaneRight}, SafeStop), over a scripted\n"
+                   "version of the paper's experiment, and prints each tick's decision; the trace tree\n"
+                   "is printed whenever the active behavior changes (every tick with --all-trees).\n"
+                   "The graph is examples/graphs/paper-experiment.json.\n";
       return arbiter::tools::kExitOk;
     }
     if (arg == "--all-trees") {
@@ -35,7 +36,7 @@ int runDemo(arbiter::tools::Args args) {
   }
 
   ex::ScriptedGraph graph(ex::experimentGraph(), ex::scriptedVerifier());
-  std::cout << "The experiment graph of PAPER.md:\n\n";
+  std::cout << "The experiment graph of the paper (examples/graphs/paper-experiment.json):\n\n";
   arb::printStructure(std::cout, graph.structure());
   std::cout << "\nUrbanDriving cost: J = -v_hat + n_LCNeeded * 10 km/h (+ 5 km/h for a lane change),"
                " hysteresis " << ex::kUrbanHysteresis << " km/h.\n"

@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "arbiter/properties/generators.hpp"
 #include "arbiter/properties/runner.hpp"
 #include "arbiter/verification/format.hpp"
@@ -40,13 +42,22 @@ namespace fs = std::filesystem;
 
 constexpr const char* kUsage =
     "usage: arbiter report GRAPH.json [--out DIR] [--no-spin] [--compositional|--monolithic]\n"
-    "                      [--runs N] [--seed S]\n"
-    "  Runs lint, the SMT proof, SPIN and the RapidCheck properties on the graph, replays every\n"
-    "  counterexample through the kernel, and writes DIR/GRAPH.report.md (with DIR/GRAPH.svg when\n"
-    "  Graphviz is installed, and the counterexamples as replay files). DIR defaults to '.'.\n"
+    "                      [--runs N] [--seed S] [--json]\n"
+    "  Runs lint, the SMT proof, SPIN and the RapidCheck properties on the graph, replays\n"
+    "  every counterexample through the kernel, and writes DIR/GRAPH.report.md (with\n"
+    "  DIR/GRAPH.svg when Graphviz is installed, and the counterexamples as replay files).\n"
+    "  --out DIR        where to write (default '.')\n"
     "  --no-spin        skip SPIN (graphs with many wide arbitrators take long)\n"
-    "  --runs N         cases per property (default 100; at 2,000 behaviors 100 cases of all 19\n"
-    "                   properties take about a minute); --seed S (default 1)\n"
+    "  --compositional  SPIN checks one model per arbitrator, whose options are free\n"
+    "                   behaviors (sound for I1, I2's reach, I3-I5; may fail where the\n"
+    "                   whole graph holds); the default for graphs of more than 8 behaviors\n"
+    "                   or beyond SPIN's limits of one model\n"
+    "  --monolithic     SPIN checks one model of the whole graph (exact, exponential in the\n"
+    "                   behaviors read per tick); the default for smaller graphs\n"
+    "  --runs N         cases per property (default 100; at 2,000 behaviors 100 cases of all\n"
+    "                   19 properties take about a minute)\n"
+    "  --seed S         the properties' random seed (default 1)\n"
+    "  --json           print the claims, counterexamples and lint findings as JSON\n"
     "exit codes: 0 every claim holds, 1 a claim fails or lint found an error, 2 bad input\n";
 
 /// The evidence layers of docs/safety-argument.md, per claim: what the report looks up.
@@ -181,6 +192,7 @@ int runReport(tools::Args args) {
   std::string graphPath;
   std::string outDir = ".";
   bool spin = true;
+  bool json = false;
   int composition = -1;
   prop::RunnerOptions propertyOptions;
   propertyOptions.seed = 1;
@@ -192,6 +204,8 @@ int runReport(tools::Args args) {
     }
     if (a == "--no-spin") {
       spin = false;
+    } else if (a == "--json") {
+      json = true;
     } else if (a == "--compositional" || a == "--monolithic") {
       composition = a == "--compositional" ? 1 : 0;
     } else if (a == "--out" || a == "--runs" || a == "--seed") {
@@ -245,7 +259,12 @@ int runReport(tools::Args args) {
 
   // The layers.
   const auto findings = ver::lint(s);
-  std::cout << "arbiter report: '" << s[0].name << "' (" << s.size() << " nodes): lint, SMT" << (spin ? ", SPIN" : "")
+  // With --json, standard output is the JSON document alone; the text lines go nowhere.
+  std::ostringstream discard;
+  std::ostream& console = json ? discard : std::cout;
+  nlohmann::ordered_json doc = {{"graph", graphPath}, {"nodes", s.size()}};
+  nlohmann::ordered_json claimsJson = nlohmann::ordered_json::array();
+  console << "arbiter report: '" << s[0].name << "' (" << s.size() << " nodes): lint, SMT" << (spin ? ", SPIN" : "")
             << ", properties (" << propertyOptions.runs << " cases each)\n";
   const auto smt = [&] {
     tools::Progress progress("arbiter report: SMT:");
@@ -259,7 +278,7 @@ int runReport(tools::Args args) {
   for (const auto& r : smt.results) {
     if (!r.counterexample) continue;
     const auto file = stem + "." + r.id + ".replay.json";
-    const auto replay = ver::replayOf(s, r, fs::absolute(graphPath).string());
+    const auto replay = ver::replayOf(s, r, ver::graphPathForReplay(graphPath, out));
     std::ofstream(out / file) << ver::writeReplay(replay);
     const auto run = ver::runReplay(replay);  // kept: a range-for over run.front() of a temporary would dangle
     bool shown = false;
@@ -359,7 +378,14 @@ int runReport(tools::Args args) {
       propertyText += (propertyText.empty() ? "" : "; ") + ("`" + name + "` ") + verdict;
     }
     allHold = allHold && claimHolds;
-    std::cout << "  " << std::left << std::setw(4) << c.id << (claimHolds ? "holds  " : "FAILS  ") << c.title << '\n';
+    console << "  " << std::left << std::setw(4) << c.id << (claimHolds ? "holds  " : "FAILS  ") << c.title << '\n';
+    claimsJson.push_back({{"id", c.id},
+                          {"title", c.title},
+                          {"holds", claimHolds},
+                          {"smt", smtText},
+                          {"spin", spinText},
+                          {"properties", propertyText},
+                          {"unit_tests", std::string(c.unitTests) + " (rules " + c.rules + ")"}});
     md << "| **" << c.id << "** " << c.title << (claimHolds ? "" : " — **fails**") << " | " << smtText << " | "
        << spinText << " | " << propertyText << " | " << c.unitTests << " (rules " << c.rules << ") |\n";
   }
@@ -389,7 +415,20 @@ int runReport(tools::Args args) {
 
   const auto reportFile = out / (stem + ".report.md");
   std::ofstream(reportFile) << md.str();
-  std::cout << (allHold ? "every claim holds" : "NOT every claim holds") << "; report: " << reportFile.string()
+  if (json) {
+    doc["claims"] = claimsJson;
+    doc["every_claim_holds"] = allHold;
+    doc["counterexamples"] = counterexamples;
+    nlohmann::ordered_json lintJson = nlohmann::ordered_json::array();
+    for (const auto& f : findings) {
+      lintJson.push_back({{"id", f.id}, {"severity", ver::toString(f.severity)}, {"message", f.message}});
+    }
+    doc["lint"] = lintJson;
+    doc["report"] = reportFile.string();
+    doc["picture"] = svg ? (out / (stem + ".svg")).string() : std::string();
+    std::cout << doc.dump(2) << '\n';
+  }
+  console << (allHold ? "every claim holds" : "NOT every claim holds") << "; report: " << reportFile.string()
             << (svg ? " (with " + (out / (stem + ".svg")).string() + ")" : " (no picture: Graphviz 'dot' is missing)")
             << '\n';
   return allHold ? tools::kExitOk : tools::kExitCheckFailed;
