@@ -73,6 +73,18 @@ if(TARGET arbiter_verification)
   endif()
   arbiter_cli_test(verify_no_progress_off_a_terminal EXIT 1 ERROR "^$" OUTPUT "verification FAILED"
     ARGS verify --out ${out} ${graphs}/planted-400.json)
+  # A replay file names its graph relative to itself, so both can be moved together.
+  set(moved ${CMAKE_CURRENT_BINARY_DIR}/moved)
+  add_test(NAME cli.replay_files_move_with_their_graph
+    COMMAND sh -c "set -e; rm -rf ${moved} ${moved}.2; mkdir -p ${moved}/graphs; cp ${graphs}/broken-no-safestop.json ${moved}/graphs/; rc=0; $<TARGET_FILE:arbiter> verify --out ${moved}/cex ${moved}/graphs/broken-no-safestop.json > /dev/null || rc=$?; test $rc -eq 1; grep -q '\"graphFile\": \"../graphs/broken-no-safestop.json\"' ${moved}/cex/broken-no-safestop.I1.replay.json; mv ${moved} ${moved}.2; rc=0; $<TARGET_FILE:arbiter> replay ${moved}.2/cex/broken-no-safestop.I1.replay.json || rc=$?; test $rc -eq 1; echo replay-exit-1")
+  set_tests_properties(cli.replay_files_move_with_their_graph PROPERTIES
+    PASS_REGULAR_EXPRESSION "the kernel shows the violation of I1.*replay-exit-1")
+  arbiter_cli_test(report_json EXIT 0
+    OUTPUT "^{\n  \"graph\": \"[^\n]*paper-experiment.json\",.*\"claims\": .*\"id\": \"I3\",\n *\"title\": \"commitment respected\",\n *\"holds\": true.*\"every_claim_holds\": true.*\"report\": \"[^\n]*paper-experiment.report.md\""
+    ARGS report --json --no-spin --runs 10 --out ${CMAKE_CURRENT_BINARY_DIR}/report-json ${graphs}/paper-experiment.json)
+  arbiter_cli_test(report_help_explains_the_spin_modes EXIT 0
+    OUTPUT "--compositional  SPIN checks one model per arbitrator.*--monolithic     SPIN checks one model of the whole graph"
+    ARGS report --help)
   arbiter_cli_test(verify_unknown_engine EXIT 2 ERROR "unknown engine 'nusmv'" ARGS verify --engine nusmv ${graphs}/paper-experiment.json)
 endif()
 
@@ -85,4 +97,73 @@ if(TARGET arbiter_behaviors AND TARGET arbiter_verification)
     ARGS export --format json --graph highway)
   add_test(NAME cli.export_driving_graph_full_verifies
     COMMAND sh -c "$<TARGET_FILE:arbiter> export --format json --graph full -o ${CMAKE_CURRENT_BINARY_DIR}/driving-full.json && cmp ${CMAKE_CURRENT_BINARY_DIR}/driving-full.json ${PROJECT_SOURCE_DIR}/examples/graphs/paper-automated-driving.json && $<TARGET_FILE:arbiter> verify ${CMAKE_CURRENT_BINARY_DIR}/driving-full.json | grep -q 'all invariants hold'")
+endif()
+
+# arbiter plan: every numeric option is range-checked (exit 2, the range named), numbers are
+# decimal, infeasible braking names the constraint, one unit per quantity, --json.
+if(TARGET arbiter_planners)
+  set(plan_svg ${CMAKE_CURRENT_BINARY_DIR}/plan-out.svg)
+  arbiter_cli_test(plan_hexadecimal_radius EXIT 2 ERROR "--radius needs a decimal number \\(0 or from 55 to 100000 m\\), got '0x10'"
+    ARGS plan --radius 0x10 -o ${plan_svg})
+  arbiter_cli_test(plan_speed_out_of_range EXIT 2 ERROR "--speed must be from 0 to 144 km/h[^,]*, got 1e6"
+    ARGS plan --speed 1e6 -o ${plan_svg})
+  arbiter_cli_test(plan_huge_speed EXIT 2 ERROR "--speed must be from 0 to 144 km/h" ARGS plan --speed 1e9 -o ${plan_svg})
+  arbiter_cli_test(plan_width_out_of_range EXIT 2 ERROR "--width must be from 0.5 to 20 m, got 1e308"
+    ARGS plan --width 1e308 -o ${plan_svg})
+  arbiter_cli_test(plan_self_crossing_road EXIT 2 ERROR "--radius must be 0 or from 55 to 100000 m \\(a smaller radius makes the road cross itself\\), got 30"
+    ARGS plan --radius 30 -o ${plan_svg})
+  arbiter_cli_test(plan_stop_behind_the_front EXIT 2 ERROR "--stop-at must be from 2.4 to 250 m \\(the ego's front is 2.4 m ahead of its centre\\), got 0.1"
+    ARGS plan --stop-at 0.1 -o ${plan_svg})
+  arbiter_cli_test(plan_offset_nan EXIT 2 ERROR "--offset needs a decimal number \\(from -1.75 to 1.75 m\\), got 'nan'"
+    ARGS plan --offset nan -o ${plan_svg})
+  arbiter_cli_test(plan_missing_value EXIT 2 ERROR "--limit needs a value" ARGS plan --limit)
+  foreach(option radius speed limit leader-gap leader-speed stop-at offset width)
+    arbiter_cli_test(plan_range_${option} EXIT 2 ERROR "--${option} must be [^\n]*, got -1000" ARGS plan --${option} -1000 -o ${plan_svg})
+  endforeach()
+  arbiter_cli_test(plan_stop_too_close EXIT 1
+    OUTPUT "no trajectory: [^\n]*cannot stop before the stop object 'stop': braking at the planner's limits \\(-6.0 m/s\\^2, jerk 4.0 m/s\\^3\\) from 50.0 km/h needs 25.9 m, and the ego's front may go only 2.1 m"
+    ARGS plan --stop-at 5 -o ${plan_svg})
+  arbiter_cli_test(plan_leader_too_close EXIT 1
+    OUTPUT "no trajectory: [^\n]*cannot keep the standstill distance of 4.0 m to the leader 'leader'"
+    ARGS plan --leader-gap 8 --leader-speed 0 -o ${plan_svg})
+  # Speeds in km/h on every line (the options take km/h), accelerations in m/s^2.
+  arbiter_cli_test(plan_units EXIT 0 OUTPUT "ego 50.00 km/h.*at 5 s: +speed [0-9.]+ km/h, acceleration -?[0-9.]+ m/s\\^2"
+    FILE ${CMAKE_CURRENT_BINARY_DIR}/plan-units.svg
+    CONTENT "speed \\[km/h\\].*fill=\"#2a9d8f\">-6</text>.*fill=\"#2a9d8f\">4</text>"
+    ARGS plan -o ${CMAKE_CURRENT_BINARY_DIR}/plan-units.svg)
+  arbiter_cli_test(plan_json EXIT 0
+    OUTPUT "\"at_horizon_end\": {[^}]*\"speed_kmh\".*\"check\": {[^}]*\"ok\": true.*\"planner\": {[^}]*\"status\": \"success\""
+    ARGS plan --json -o ${plan_svg})
+  arbiter_cli_test(plan_json_infeasible EXIT 1 OUTPUT "\"check\": null.*\"message\": \"Ipopt: [^\"]*cannot stop before"
+    ARGS plan --json --stop-at 5 -o ${plan_svg})
+endif()
+
+# Help texts are wrapped (no line over 100 columns), and nothing a user runs or reads refers to
+# files the repository does not have.
+add_test(NAME cli.help_fits_a_terminal
+  COMMAND sh -c "for c in map report demo export lint verify replay properties plan; do $<TARGET_FILE:arbiter> $c --help 2>&1 | awk -v c=$c 'length($0) > 100 { print \"too wide: \" c \": \" $0 }'; done")
+set_tests_properties(cli.help_fits_a_terminal PROPERTIES FAIL_REGULAR_EXPRESSION "too wide")
+add_test(NAME cli.no_reference_to_files_a_user_lacks
+  COMMAND sh -c "for c in demo export lint verify replay report map plan properties; do $<TARGET_FILE:arbiter> $c --help 2>&1; done; $<TARGET_FILE:arbiter> --help; $<TARGET_FILE:arbiter> demo; grep -rn -e PAPER.md -e DESIGN.md ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/docs; true")
+set_tests_properties(cli.no_reference_to_files_a_user_lacks PROPERTIES FAIL_REGULAR_EXPRESSION "PAPER[.]md|DESIGN[.]md")
+
+# The map SVG has a legend (what each colour means) and a scale bar.
+if(TARGET arbiter_geometry AND TARGET arbiter_simulation)
+  set(town_osm ${CMAKE_CURRENT_BINARY_DIR}/legend-town.osm)
+  add_test(NAME cli.map_svg_legend_and_scale_bar
+    COMMAND sh -c "$<TARGET_FILE:arbiter> map generate --out ${town_osm} > /dev/null && $<TARGET_FILE:arbiter> map svg ${town_osm} -o ${CMAKE_CURRENT_BINARY_DIR}/legend-town.svg > /dev/null && cat ${CMAKE_CURRENT_BINARY_DIR}/legend-town.svg")
+  set_tests_properties(cli.map_svg_legend_and_scale_bar PROPERTIES
+    PASS_REGULAR_EXPRESSION "<g id='legend'.*lanelet \\(vehicles\\)</text>.*<g id='scale_bar'>.*[0-9]+ m</text>")
+endif()
+
+# Lanelet2 bounds: one of zero length is an error (exit 2, the file, the lanelet and the way
+# named), one that crosses itself a warning.
+if(TARGET arbiter_geometry)
+  set(map_data ${CMAKE_CURRENT_SOURCE_DIR}/data)
+  arbiter_cli_test(map_zero_length_bound EXIT 2
+    ERROR "zero_length_bound.osm: error: lanelet 100: left bound way 10 has zero length"
+    ARGS map info ${map_data}/zero_length_bound.osm)
+  arbiter_cli_test(map_self_crossing_bound EXIT 0 OUTPUT "\"lanelets\""
+    ERROR "1 warning.*self_crossing_bound.osm: warning: lanelet 100: left bound way 10 crosses itself \\(its segments 1 and 3\\)"
+    ARGS map info ${map_data}/self_crossing_bound.osm)
 endif()
