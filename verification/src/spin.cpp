@@ -189,7 +189,11 @@ SpinVerification verifyWithSpin(const arb::GraphStructure& structure, bool compo
       // Arbitrators of the same shape (deep chains, repeated sub-graphs) give the same model
       // up to names: SPIN runs once, the others take its results (trails are by node index).
       auto neutral = s;
-      for (std::size_t i = 0; i < neutral.size(); ++i) neutral[i].name = "n" + std::to_string(i);
+      for (std::size_t i = 0; i < neutral.size(); ++i) {
+        // Appended, not "n" + to_string(i): GCC 12 at -O3 raises a false -Wrestrict on that.
+        neutral[i].name = "n";
+        neutral[i].name += std::to_string(i);
+      }
       auto untitled = po;
       untitled.title.clear();
       const auto key = toPromela(neutral, untitled).text;
