@@ -1,6 +1,6 @@
 # Verification: graph files, lint, SMT proof, replay, SMT-LIB cross-check (z3 and cvc5 CLIs),
 # and the conformance property of the encoding to the kernel (RapidCheck).
-arbiter_test(verification_tests SOURCES format_test.cpp lint_test.cpp smt_test.cpp
+arbiter_test(verification_tests SOURCES format_test.cpp lint_test.cpp smt_test.cpp shadow_test.cpp
   LIBRARIES arbiter::verification arbiter::examples)
 
 # A command line with only the verification subcommands, so the CLI tests do not depend on the
@@ -10,7 +10,7 @@ add_executable(arbiter_verification_cli ${PROJECT_SOURCE_DIR}/tools/src/main.cpp
   ${PROJECT_SOURCE_DIR}/tools/src/replay_command.cpp ${PROJECT_SOURCE_DIR}/tools/src/lint_command.cpp)
 target_include_directories(arbiter_verification_cli PRIVATE ${PROJECT_SOURCE_DIR}/tools/include)
 target_link_libraries(arbiter_verification_cli PRIVATE arbiter::verification arbiter::examples)
-target_compile_definitions(arbiter_verification_cli PRIVATE ARBITER_HAVE_VERIFICATION=1)
+target_compile_definitions(arbiter_verification_cli PRIVATE ARBITER_HAVE_VERIFICATION=1 ARBITER_VERSION="${PROJECT_VERSION}")
 set_target_properties(arbiter_verification_cli PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/test-bin)
 arbiter_warnings(arbiter_verification_cli)
 arbiter_test(verification_cli_tests SOURCES cli_test.cpp LIBRARIES arbiter::verification)
@@ -35,6 +35,7 @@ if(TARGET arbiter_properties)
     "RC_PARAMS of the conformance property run by ctest")
   verification_rc_test(verification_conformance_tests conformance_test.cpp "${ARBITER_CONFORMANCE_RC_PARAMS}")
   verification_rc_test(verification_screening_tests screening_test.cpp "seed=31337 max_success=150")
+  verification_rc_test(verification_shadow_property_tests shadow_property_test.cpp "seed=1515 max_success=400")
 endif()
 
 # SPIN: the Promela model of the paper's and broken graphs, trails replayed in the kernel, and

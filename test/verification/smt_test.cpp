@@ -17,6 +17,7 @@
 #include "arbiter/verification/format.hpp"
 #include "arbiter/verification/replay.hpp"
 #include "arbiter/verification/report.hpp"
+#include "arbiter/verification/lint.hpp"
 #include "arbiter/verification/smt.hpp"
 #include "example_graphs.hpp"
 
@@ -156,15 +157,18 @@ TEST(SmtLib, Z3AndCvc5AgreeWithTheInProcessCheck) {
     for (const auto& c : report.results) {
       if (c.id == "I6") continue;
       SCOPED_TRACE(c.id);
-      // The export splits I3-I5 per arbitrator ("I5:<node>") and I2 into reach and shadow parts:
-      // an invariant holds iff every part is unsat (the witness: iff it is sat).
+      // The export splits I3-I5 per arbitrator ("I5:<node>") and I2 into its reach part and one
+      // shadow part per class of states ("I2-shadow:<class>"): an invariant holds iff every part
+      // is unsat, except the witness and the shadow parts, which hold iff sat (some inputs
+      // select the fallback from that class).
       bool holds = true;
       std::size_t parts = 0;
       for (const auto& [id, answer] : z3) {
-        const bool part = id == c.id || id.rfind(c.id + ":", 0) == 0 || (c.id == "I2" && id == "I2-shadow");
+        const bool shadowPart = c.id == "I2" && id.rfind("I2-shadow:", 0) == 0;
+        const bool part = id == c.id || id.rfind(c.id + ":", 0) == 0 || shadowPart;
         if (!part) continue;
         ++parts;
-        holds = holds && answer == (c.id == "I2-witness" ? "sat" : "unsat");
+        holds = holds && answer == (c.id == "I2-witness" || shadowPart ? "sat" : "unsat");
       }
       EXPECT_GT(parts, 0u);
       EXPECT_EQ(holds, c.verdict == Verdict::Holds);
@@ -304,6 +308,51 @@ TEST(Replay, ShadowCheckUsesTheProofsFavourableInputs) {
   const auto run = ver::runReplay(replay);
   ASSERT_EQ(run.size(), 1u);
   for (const auto& v : run[0].violations) EXPECT_NE(v.invariant, "I2") << v.message;
+}
+
+}  // namespace
+
+namespace {
+
+// A violation in a large graph is found as fast as a proof (docs/performance.md has the
+// figures): the planted chain of plantedStructure shadows the fallback; the SMT engine says so
+// with a counterexample the kernel replays, and lint says L002.
+TEST(Smt, APlantedShadowInALargeRandomGraph) {
+  const auto s = ver::plantedStructure(400, 1);
+  EXPECT_EQ(s[1].name, "Plant.P1");
+  const auto report = ver::verifySmt(s);
+  EXPECT_EQ(report.shadow.verdict, Verdict::Violated) << report.shadow.detail;
+  EXPECT_NE(report.shadow.detail.find("'Plant.P1' is sure to decide"), std::string::npos) << report.shadow.detail;
+  for (const auto& c : report.results) {
+    if (c.id == "I2") {
+      ASSERT_EQ(c.verdict, Verdict::Violated);
+      ASSERT_TRUE(c.counterexample);
+      const auto run = ver::runReplay(ver::replayOf(s, c));
+      bool shown = false;
+      for (const auto& v : run.front().violations) shown = shown || v.invariant == "I2";
+      EXPECT_TRUE(shown);
+    } else if (c.id != "I6") {
+      EXPECT_EQ(c.verdict, Verdict::Holds) << c.id << ": " << c.detail;  // nothing else is broken
+    }
+  }
+  const auto unplanted = ver::verifySmt(ver::randomStructure(400, 1));
+  EXPECT_TRUE(unplanted.allHold());
+}
+
+}  // namespace
+
+namespace {
+
+// Bug: a row "not checked" (the solver answered unknown) counted as holding in allHold(), so
+// the command said "all invariants hold" and exited 0 for a claim nobody established.
+TEST(Smt, NotCheckedIsNotHolds) {
+  ver::VerifyReport report;
+  report.results.push_back({"I1", "never no decision", Verdict::Holds, "smt", 0.0, {}, {}, {}});
+  report.results.push_back({"I6", "lifecycle", Verdict::NotChecked, "tests", 0.0, {}, {}, {}});
+  EXPECT_TRUE(report.allHold());  // I6 is no SMT claim
+  report.results.push_back({"I2", "fallback", Verdict::NotChecked, "smt", 0.0, "the solver answered unknown", {}, {}});
+  EXPECT_FALSE(report.allHold());
+  EXPECT_FALSE(report.anyViolated());
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -46,24 +47,31 @@ constexpr const char* kUsage =
     "usage: arbiter map info FILE\n"
     "       arbiter map rules FILE [--lanelet ID]\n"
     "       arbiter map route FILE [--from X,Y[,YAW] --to X,Y]\n"
-    "       arbiter map svg FILE -o OUT.svg [--from X,Y[,YAW] --to X,Y] [--corridors] [--rules]\n"
-    "                       [--view MINX,MINY,MAXX,MAXY] [--whole-map] [--width PIXELS]\n"
-    "       arbiter map generate --out FILE     (the embedded town as a Lanelet2 file)\n"
-    "every command but generate also takes [--origin LAT,LON] [--projection auto|utm|tm] [--lenient]\n\n"
-    "FILE is a Lanelet2 OSM map or a CommonRoad 2018b/2020a scenario. Coordinates are metres in\n"
-    "the map frame; YAW in radians. Lanelet2 files are projected around --origin, by default the\n"
-    "south-west corner of the map's nodes rounded down to 0.1 degrees (49,8.4 for Lanelet2's\n"
-    "example map), in that origin's UTM zone where the map fits it (auto, utm), else (or with tm)\n"
-    "with a transverse Mercator around the origin.\n"
-    "info prints counts as JSON; rules prints the traffic rules (lights, intersections, and per\n"
-    "directed lanelet its stop lines, conflicts with priority and crosswalks) as JSON; route\n"
-    "prints the shortest route (lanelet ids, length, lane changes) as JSON (for a CommonRoad\n"
-    "scenario without --from/--to: from the first planning problem's initial state to its goal);\n"
-    "svg draws lanelets, areas, and the route with its corridors (follow-lane, and lane-change\n"
-    "ones where allowed) when --from/--to are given; the drawing then shows the route's\n"
-    "surroundings unless --whole-map; --rules adds conflicts, stop lines, crosswalks and lights;\n"
-    "--view draws only that box. A file with errors is refused (exit 2) unless --lenient: then\n"
-    "what can be used is loaded and every element left out is named in a warning.\n";
+    "       arbiter map svg FILE -o OUT.svg [--from X,Y[,YAW] --to X,Y] [--corridors]\n"
+    "                       [--rules] [--view MINX,MINY,MAXX,MAXY] [--whole-map]\n"
+    "                       [--width PIXELS]\n"
+    "       arbiter map generate --out FILE   (the embedded town as a Lanelet2 file)\n"
+    "Every command but generate also takes [--origin LAT,LON] [--projection auto|utm|tm]\n"
+    "[--lenient].\n\n"
+    "FILE is a Lanelet2 OSM map or a CommonRoad 2018b/2020a scenario. Coordinates are\n"
+    "metres in the map frame; YAW in radians. Lanelet2 files are projected around\n"
+    "--origin, by default the south-west corner of the map's nodes rounded down to 0.1\n"
+    "degrees (49,8.4 for Lanelet2's example map), in that origin's UTM zone where the map\n"
+    "fits it (auto, utm), else (or with tm) with a transverse Mercator around the origin.\n\n"
+    "  info      prints counts as JSON\n"
+    "  rules     prints the traffic rules as JSON: lights, intersections, and per directed\n"
+    "            lanelet its stop lines, conflicts with priority and crosswalks\n"
+    "  route     prints the shortest route (lanelet ids, length, lane changes) as JSON; for\n"
+    "            a CommonRoad scenario without --from/--to, from the first planning\n"
+    "            problem's initial state to its goal\n"
+    "  svg       draws lanelets, areas, a legend and a scale bar, and with --from/--to the\n"
+    "            route with its corridors (follow-lane, and lane-change ones where allowed);\n"
+    "            the drawing then shows the route's surroundings unless --whole-map;\n"
+    "            --rules adds conflicts, stop lines, crosswalks and lights; --view draws\n"
+    "            only that box\n"
+    "  generate  writes the embedded town\n\n"
+    "A file with errors is refused (exit 2) unless --lenient: then what can be used is\n"
+    "loaded and every element left out is named in a warning.\n";
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -371,6 +379,11 @@ int runMap(arbiter::tools::Args args) {
     return kExitBadInput;
   }
   std::optional<geo::LoadedMap> loaded;
+  std::error_code ec;
+  if (std::filesystem::is_directory(o.file, ec)) {  // the loaders would fail reading it, with no file named
+    std::cerr << "arbiter map: " << o.file << ": is a directory, not a map file\n";
+    return kExitBadInput;
+  }
   try {
     geo::LoadOptions options;
     options.origin = o.origin;

@@ -25,10 +25,13 @@ struct Finding {
   std::string message;
 };
 
-/// Ids: L001 no last resort at the end of the root; L002 fallback shadowed by a last resort;
-/// L003 fallback behind an always-invocable non-interruptable option; L004 option that can
-/// never be selected; L005 one behavior instance in two places (live graphs); L006 duplicate
-/// names; L007 empty arbitrator.
+/// Ids: L001 no last resort at the end of the root; L002 the fallback is shadowed: from some
+/// state no inputs select it (the exact definition of shadow.hpp, shared with the SMT engine);
+/// L003 fallback behind an always-invocable non-interruptable option; L004 option of a priority
+/// arbitrator behind one that is sure to decide in every state; L005 one behavior instance in
+/// two places (live graphs); L006 duplicate names; L007 empty arbitrator; L008 the fallback is
+/// reachable only through a NaN or throwing cost estimate (shadowed if the costs were finite).
+/// Linear in the graph.
 std::vector<Finding> lint(const arb::GraphStructure& structure);
 
 /// Lints a live graph: L005 when a node instance appears twice, else lint(describe(root)).
@@ -66,5 +69,16 @@ namespace arbiter::verification {
 /// priority root over subtrees of all four schemes (depth <= 4, 2-6 options per arbitrator),
 /// ending in a last-resort SafeStop.
 arb::GraphStructure randomStructure(std::size_t behaviors, std::uint64_t seed);
+
+/// randomStructure with one defect planted: a new first option of the root, a chain priority >
+/// random > sequence > priority > random > last resort (7 levels with the root), each level with
+/// one more behavior beside it. The last resort makes every level sure to decide from the
+/// initial state, so the fallback is shadowed (I2) and lint reports L002.
+arb::GraphStructure plantedStructure(std::size_t behaviors, std::uint64_t seed);
+
+/// `structure` with `subtree` (a structure of its own, root first) inserted as option
+/// `position` of node `parent`; the result is in pre-order again.
+arb::GraphStructure withSubtree(const arb::GraphStructure& structure, std::int32_t parent, std::size_t position,
+                                const arb::GraphStructure& subtree);
 
 }  // namespace arbiter::verification

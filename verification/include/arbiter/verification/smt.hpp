@@ -13,6 +13,7 @@
 //   since_A (Real).
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -49,6 +50,8 @@ struct EncodingOptions {
   /// "Local queries"); false: every invariant is one query on the whole encoding (slower on
   /// large graphs; the tests compare both).
   bool localScreening = true;
+  /// Called now and then with what the proof is doing (for a progress display); may be empty.
+  std::function<void(const std::string&)> progress = {};
 };
 
 /// One concrete tick: a state satisfying Inv, the inputs and the time.
@@ -74,16 +77,38 @@ struct CheckResult {
   std::vector<std::int32_t> nodes;  ///< the nodes the violation concerns (its arbitrators), when violated
 };
 
+/// I2's "not shadowed" half (docs/semantics.md, section 11), decided per class of states: the
+/// initial state, and for every behavior the states with the path to it in control.
+struct ShadowCheck {
+  CheckResult::Verdict verdict = CheckResult::Verdict::NotChecked;
+  std::size_t classes = 0;           ///< classes decided
+  std::size_t witnessesChecked = 0;  ///< classes whose witness inputs were run through the kernel
+  double seconds = 0.0;
+  std::string detail;
+};
+
 struct VerifyReport {
   std::vector<CheckResult> results;
+  CheckResult::Verdict i2Reach = CheckResult::Verdict::NotChecked;  ///< I2's first half alone (row I2 has both)
+  ShadowCheck shadow;
   double encodeSeconds = 0.0;
   std::size_t variables = 0;
   std::size_t assertions = 0;
+  /// Every claim of the engine holds. A claim "not checked" (the solver answered unknown, or
+  /// the engines disagreed) is no "holds"; only I6, which is no SMT claim (engine "tests"), is
+  /// left out.
   [[nodiscard]] bool allHold() const noexcept {
     for (const auto& r : results) {
-      if (r.verdict == CheckResult::Verdict::Violated) return false;
+      if (r.verdict != CheckResult::Verdict::Holds && r.engine != "tests") return false;
     }
     return true;
+  }
+  /// Some claim is violated (as opposed to not checked).
+  [[nodiscard]] bool anyViolated() const noexcept {
+    for (const auto& r : results) {
+      if (r.verdict == CheckResult::Verdict::Violated) return true;
+    }
+    return false;
   }
 };
 
