@@ -1,7 +1,8 @@
 #pragma once
 // Graphs and inputs for the kernel's benchmark and its allocation test: the paper's full
-// automated-driving graph and a 200-leaf random graph, both as abstract graphs (behaviors
-// that only read their answers from the tick's input row, the cheapest possible behaviors).
+// automated-driving graph and random graphs of 200 and 2,000 behaviors, all as abstract graphs
+// (behaviors that only read their answers from the tick's input row, the cheapest possible
+// behaviors).
 
 #include <cstdint>
 #include <random>
@@ -16,9 +17,10 @@ namespace arb = arbiter::arbitration;
 
 inline arb::GraphStructure paperStructure() { return arb::describe(*examples::automatedDrivingGraph()); }
 
-/// Root priority over 8 groups, each an arbitrator of a random kind over 5 arbitrators of random
-/// kinds over 5 behaviors each (200 behaviors), then a last-resort fallback.
-inline arb::GraphStructure randomStructure(std::uint32_t seed) {
+/// Root priority over `groups` groups, each an arbitrator of a random kind over `mids`
+/// arbitrators of random kinds over `leaves` behaviors each, then a last-resort fallback. The
+/// defaults give 8 x 5 x 5 = 200 behaviors.
+inline arb::GraphStructure randomStructure(std::uint32_t seed, int groups = 8, int mids = 5, int leaves = 5) {
   std::mt19937 rng(seed);
   const auto pickKind = [&] {
     constexpr arb::NodeKind kinds[] = {arb::NodeKind::Priority, arb::NodeKind::Sequence, arb::NodeKind::Random,
@@ -46,17 +48,20 @@ inline arb::GraphStructure randomStructure(std::uint32_t seed) {
   };
   const auto root = add("Root", arb::NodeKind::Priority, -1);
   int leaf = 0;
-  for (int g = 0; g < 8; ++g) {
+  for (int g = 0; g < groups; ++g) {
     const auto group = add("G" + std::to_string(g), pickKind(), root);
-    for (int m = 0; m < 5; ++m) {
+    for (int m = 0; m < mids; ++m) {
       const auto mid = add("G" + std::to_string(g) + "M" + std::to_string(m), pickKind(), group);
-      for (int b = 0; b < 5; ++b) add("B" + std::to_string(leaf++), arb::NodeKind::Behavior, mid);
+      for (int b = 0; b < leaves; ++b) add("B" + std::to_string(leaf++), arb::NodeKind::Behavior, mid);
     }
   }
   const auto fallback = add("SafeStop", arb::NodeKind::Behavior, root);
   s[static_cast<std::size_t>(fallback)].contracts = arb::Contracts::lastResort();
   return s;
 }
+
+/// 2,000 behaviors: 20 groups of 10 arbitrators over 10 behaviors each (2,222 nodes).
+inline arb::GraphStructure randomStructure2000(std::uint32_t seed) { return randomStructure(seed, 20, 10, 10); }
 
 /// `count` input rows with random conditions, verdicts and costs (seeded).
 inline std::vector<arb::AbstractInputs> randomInputs(const arb::GraphStructure& s, std::size_t count, std::uint32_t seed) {

@@ -1,5 +1,5 @@
 // One tick of the kernel: the paper's automated-driving graph (20 behaviors under 7
-// arbitrators) and a 200-behavior random graph, trace on and off. Counts heap allocations per
+// arbitrators) and random graphs of 200 and 2,000 behaviors, trace on and off. Counts heap allocations per
 // tick: after the first tick there must be none (commands are trivially copyable).
 
 #include <benchmark/benchmark.h>
@@ -41,6 +41,12 @@ void BM_RandomGraph200Tick(benchmark::State& state) {
   runTicks(state, structure, state.range(0) != 0);
 }
 BENCHMARK(BM_RandomGraph200Tick)->ArgName("trace")->Arg(0)->Arg(1);
+
+void BM_RandomGraph2000Tick(benchmark::State& state) {
+  static const auto structure = arbiter::bench::randomStructure2000(2026);
+  runTicks(state, structure, state.range(0) != 0);
+}
+BENCHMARK(BM_RandomGraph2000Tick)->ArgName("trace")->Arg(0)->Arg(1);
 
 }  // namespace
 

@@ -5,9 +5,14 @@
 // The graph owns the per-tick scratch (memoized conditions, commands, verdicts) and the state
 // between ticks (active options, dwell clocks, generators). After construction a tick performs
 // no heap allocation as long as commands are trivially copyable and nothing throws.
+//
+// What a tick costs follows what it touches, not the graph's size: memo entries carry the
+// tick's epoch and are reset on first use, the active path is kept between ticks and only its
+// changed tail is walked, and the trace clears only the records the previous traced tick wrote.
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <exception>
 #include <memory>
@@ -26,6 +31,16 @@
 #include "arbiter/arbitration/state.hpp"
 #include "arbiter/arbitration/trace.hpp"
 #include "arbiter/arbitration/verifier.hpp"
+
+// The memo hits of the hot path are inlined into their callers, the computations behind them
+// kept out of line (GCC and Clang; other compilers decide themselves).
+#if defined(__GNUC__)
+#define ARBITER_HOT_INLINE [[gnu::always_inline]] inline
+#define ARBITER_OUT_OF_LINE [[gnu::noinline]]
+#else
+#define ARBITER_HOT_INLINE inline
+#define ARBITER_OUT_OF_LINE
+#endif
 
 namespace arbiter::arbitration {
 
@@ -82,8 +97,10 @@ class Graph {
     std::size_t deepest = 0;
     for (const auto& slot : slots_) deepest = std::max<std::size_t>(deepest, static_cast<std::size_t>(slot.depth) + 1);
     candidates_.resize(childIndex_.size());
-    oldPath_.reserve(deepest);
-    newPath_.reserve(deepest);
+    path_.assign(deepest, -1);
+    newPath_.assign(deepest, -1);
+    recorded_.assign(n, 0);
+    dirty_.assign(n, -1);
     initialiseState();
   }
 
@@ -95,11 +112,18 @@ class Graph {
     env_ = &env;
     now_ = now;
     ++tickCount_;
-    for (auto& s : scratch_) s = Scratch{};
+    newEpoch();  // S1: last tick's memo entries are stale from here on
     trace_.tick = tickCount_;
     trace_.time = now;
     if (tracing_) {
-      for (std::size_t i = 0; i < slots_.size(); ++i) trace_.nodes[i].clear(persist_[i].inControl);
+      // Only the records the last traced tick wrote need clearing; the others are clear.
+      for (std::size_t k = 0; k < dirtyCount_; ++k) {
+        const auto i = static_cast<std::size_t>(dirty_[k]);
+        trace_.nodes[i].clear(false);
+        recorded_[i] = 0;
+      }
+      dirtyCount_ = 0;
+      for (std::size_t d = 0; d < pathLength_; ++d) record(path_[d])->activeBefore = true;
     }
 
     const bool applicableRoot = applicable(0);
@@ -111,7 +135,7 @@ class Graph {
     if (decided) {
       decision.leaf = scratch_[0].leaf;
       decision.command = *commands_[static_cast<std::size_t>(decision.leaf)];
-      decision.reason.assign(slots_[static_cast<std::size_t>(decision.leaf)].node->name());
+      decision.reason.assign(slots_[static_cast<std::size_t>(decision.leaf)].name);
     } else {
       decision.reason.assign("no decision: ");
       if (tracing_) decision.reason.append(trace_.nodes[0].reason.view());
@@ -130,7 +154,7 @@ class Graph {
     env_ = &env;
     now_ = now;
     const bool wasTracing = std::exchange(tracing_, false);  // the last tick's trace stays as it was
-    for (auto& s : scratch_) s = Scratch{};
+    newEpoch();
     commit(false);
     initialiseState();
     tracing_ = wasTracing;
@@ -155,13 +179,7 @@ class Graph {
   [[nodiscard]] bool inControl(std::int32_t index) const { return persist_.at(static_cast<std::size_t>(index)).inControl; }
   /// Node indices in control, root first; empty when the last tick had no decision.
   [[nodiscard]] std::vector<std::int32_t> activePath() const {
-    std::vector<std::int32_t> path;
-    for (std::int32_t i = persist_[0].inControl ? 0 : -1; i >= 0;) {
-      path.push_back(i);
-      const auto k = persist_[static_cast<std::size_t>(i)].activeChild;
-      i = k >= 0 ? child(i, k) : -1;
-    }
-    return path;
+    return std::vector<std::int32_t>(path_.begin(), path_.begin() + static_cast<std::ptrdiff_t>(pathLength_));
   }
 
   [[nodiscard]] GraphState state() const {
@@ -212,35 +230,41 @@ class Graph {
       persist_[i].activeSince = Time{state.activeOption[i] >= 0 ? state.activeSince[i] : 0.0};
       persist_[i].rng = state.rng[i];
     }
+    rebuildPath();
     tickCount_ = state.tick;
   }
 
  private:
+  // What a tick reads of a node, hot fields first.
   struct Slot {
-    NodeType* node = nullptr;
     Behavior<Env, Cmd>* behavior = nullptr;  // set for leaves
-    NodeKind kind = NodeKind::Behavior;
-    std::int32_t parent = -1;
-    std::int32_t firstChild = 0;  // into childIndex_
+    const std::int32_t* children = nullptr;   // node indices of the options (into childIndex_)
     std::int32_t childCount = 0;
-    std::int32_t depth = 0;
+    NodeKind kind = NodeKind::Behavior;
     OptionFlags flags;  // as an option of the parent
+    Contracts contracts;
     double weight = 1.0;
     const CostEstimator<Env, Cmd>* estimator = nullptr;  // as an option of a cost parent
     double hysteresis = 0.0;
     Time minDwell{0.0};
+    NodeType* node = nullptr;
+    std::string_view name;  // the node's own name (stable for the node's life)
+    std::int32_t firstChild = 0;  // into childIndex_
+    std::int32_t parent = -1;
+    std::int32_t depth = 0;
   };
 
-  // Memo of one tick (S1). Conditions: -1 not yet evaluated.
+  // Memo of one tick (S1). Each value carries the epoch of the tick that computed it and counts
+  // only in that tick, so a new tick needs no clearing of the table.
   struct Scratch {
-    std::int8_t invocation = -1;
-    std::int8_t commitment = -1;
-    bool evaluated = false;
+    std::uint32_t invocationAt = 0;  // epoch in which `invocation` was computed
+    std::uint32_t commitmentAt = 0;  // epoch in which `commitment` was computed
+    std::uint32_t evaluatedAt = 0;   // epoch in which the evaluation ran; the fields below belong to it
+    bool invocation = false;
+    bool commitment = false;
     bool accepted = false;
-    bool onNewPath = false;
     std::int32_t selectedChild = -1;  // arbitrators: option index chosen in this tick
     std::int32_t leaf = -1;           // node index of the behavior whose command this node yields
-    ContractViolation violations = ContractViolation::None;
   };
 
   struct Persistent {
@@ -262,6 +286,8 @@ class Graph {
       auto* node = described.nodes[i];
       Slot& sl = slots_[i];
       sl.node = node;
+      sl.name = node->name();
+      sl.contracts = node->contracts();
       sl.kind = info.kind;
       sl.parent = info.parent;
       sl.depth = info.depth;
@@ -288,6 +314,8 @@ class Graph {
         }
       }
     }
+    // childIndex_ no longer grows: the slots can point into it.
+    for (auto& sl : slots_) sl.children = childIndex_.data() + sl.firstChild;
   }
 
   void initialiseState() {
@@ -296,27 +324,56 @@ class Graph {
       persist_[i] = Persistent{};
       persist_[i].rng = structure_[i].seed;
     }
+    pathLength_ = 0;
+  }
+
+  // The path in control (G1), root first, from the persistent state.
+  void rebuildPath() {
+    pathLength_ = 0;
+    for (std::int32_t i = persist_[0].inControl ? 0 : -1; i >= 0;) {
+      path_[pathLength_++] = i;
+      const auto k = persist(i).activeChild;
+      i = (k >= 0 && !slot(i).behavior) ? child(i, k) : -1;
+    }
+  }
+
+  // Starts a new memo generation (S1). On the rare wrap-around every entry is made stale
+  // explicitly, so a value of 2^32 ticks ago can never pass for a current one.
+  void newEpoch() noexcept {
+    if (++epoch_ == 0) {
+      for (auto& s : scratch_) s.invocationAt = s.commitmentAt = s.evaluatedAt = 0;
+      epoch_ = 1;
+    }
   }
 
   // ----- helpers --------------------------------------------------------------------------
 
   [[nodiscard]] std::int32_t child(std::int32_t node, std::int32_t option) const noexcept {
-    return childIndex_[static_cast<std::size_t>(slots_[static_cast<std::size_t>(node)].firstChild + option)];
+    return slots_[static_cast<std::size_t>(node)].children[option];
   }
   Scratch& scratch(std::int32_t i) noexcept { return scratch_[static_cast<std::size_t>(i)]; }
   Persistent& persist(std::int32_t i) noexcept { return persist_[static_cast<std::size_t>(i)]; }
   const Slot& slot(std::int32_t i) const noexcept { return slots_[static_cast<std::size_t>(i)]; }
-  NodeRecord* record(std::int32_t i) noexcept { return tracing_ ? &trace_.nodes[static_cast<std::size_t>(i)] : nullptr; }
+  // The trace record of node i, or null with the trace off. The first write in a tick notes
+  // the record, so that the next traced tick clears exactly the records written.
+  NodeRecord* record(std::int32_t i) noexcept {
+    if (!tracing_) return nullptr;
+    const auto n = static_cast<std::size_t>(i);
+    if (!recorded_[n]) {
+      recorded_[n] = 1;
+      dirty_[dirtyCount_++] = i;
+    }
+    return &trace_.nodes[n];
+  }
 
   void violate(std::int32_t i, ContractViolation v) noexcept {
-    scratch(i).violations = scratch(i).violations | v;
-    if (auto* r = record(i)) r->violations = scratch(i).violations;
+    if (auto* r = record(i)) r->violations = r->violations | v;
   }
 
   // Records an exception from a call into node i (C4 monitor).
   void caught(std::int32_t i, std::string_view what) noexcept {
     if (auto* r = record(i)) r->exception.assign(what);
-    if (slot(i).node->contracts().noThrow) violate(i, ContractViolation::Threw);
+    if (slot(i).contracts.noThrow) violate(i, ContractViolation::Threw);
   }
 
   // Runs fn, turning any exception into a recorded failure; returns whether fn completed.
@@ -346,45 +403,75 @@ class Graph {
 
   [[nodiscard]] bool wasActive(std::int32_t i) const noexcept { return persist_[static_cast<std::size_t>(i)].inControl; }
 
-  bool invocation(std::int32_t i) {
-    auto& s = scratch(i);
-    if (s.invocation >= 0) return s.invocation != 0;
-    bool value = false;
+  // Each condition is remembered for the rest of the tick (S1). Behaviors and arbitrators take
+  // separate paths so that the frequent memo hit stays small enough to inline.
+  ARBITER_HOT_INLINE bool invocation(std::int32_t i) {
+    const auto& s = scratch(i);
+    if (s.invocationAt == epoch_) return s.invocation;
+    return slot(i).behavior ? behaviorInvocation(i) : arbitratorInvocation(i);
+  }
+
+  ARBITER_OUT_OF_LINE bool behaviorInvocation(std::int32_t i) {
     const Slot& sl = slot(i);
-    if (sl.behavior) {
-      const bool completed = guarded(i, [&] { value = sl.behavior->invocation(*env_, now_); });
-      if (!completed) value = false;
-      if (sl.node->contracts().alwaysInvocable && !value) violate(i, ContractViolation::NotInvocable);
-    } else if (sl.kind == NodeKind::Sequence) {
+    bool value = false;
+    const bool completed = guarded(i, [&] { value = sl.behavior->invocation(*env_, now_); });
+    if (!completed) value = false;
+    if (sl.contracts.alwaysInvocable && !value) violate(i, ContractViolation::NotInvocable);
+    return rememberInvocation(i, value);
+  }
+
+  ARBITER_OUT_OF_LINE bool arbitratorInvocation(std::int32_t i) {
+    const Slot& sl = slot(i);
+    bool value = false;
+    if (sl.kind == NodeKind::Sequence) {
       value = sl.childCount > 0 && invocation(child(i, 0));  // Q1
     } else {
       for (std::int32_t k = 0; k < sl.childCount && !value; ++k) value = invocation(child(i, k));  // A1
     }
-    s.invocation = value ? 1 : 0;
-    if (auto* r = record(i)) r->invocation = value ? Truth::True : Truth::False;
+    return rememberInvocation(i, value);
+  }
+
+  bool rememberInvocation(std::int32_t i, bool value) noexcept {
+    auto& s = scratch(i);
+    s.invocationAt = epoch_;
+    s.invocation = value;
+    if (tracing_) record(i)->invocation = value ? Truth::True : Truth::False;
     return value;
   }
 
   // Only asked of nodes in control (A2): an inactive node has nothing to commit to.
-  bool commitment(std::int32_t i) {
-    auto& s = scratch(i);
-    if (s.commitment >= 0) return s.commitment != 0;
-    bool value = false;
+  ARBITER_HOT_INLINE bool commitment(std::int32_t i) {
+    const auto& s = scratch(i);
+    if (s.commitmentAt == epoch_) return s.commitment;
+    return slot(i).behavior ? behaviorCommitment(i) : arbitratorCommitment(i);
+  }
+
+  ARBITER_OUT_OF_LINE bool behaviorCommitment(std::int32_t i) {
     const Slot& sl = slot(i);
-    if (sl.behavior) {
-      const bool completed = guarded(i, [&] { value = sl.behavior->commitment(*env_, now_); });
-      if (!completed) value = false;
-      if (sl.node->contracts().neverCommits && value) violate(i, ContractViolation::Committed);
-    } else {
-      const auto k = persist(i).activeChild;
-      if (k >= 0 && sl.kind == NodeKind::Sequence) {
-        value = committed(child(i, k)) || (k + 1 < sl.childCount && invocation(child(i, k + 1)));  // Q1
-      } else if (k >= 0) {
-        for (std::int32_t j = 0; j < sl.childCount && !value; ++j) value = applicable(child(i, j));  // A2
-      }
+    bool value = false;
+    const bool completed = guarded(i, [&] { value = sl.behavior->commitment(*env_, now_); });
+    if (!completed) value = false;
+    if (sl.contracts.neverCommits && value) violate(i, ContractViolation::Committed);
+    return rememberCommitment(i, value);
+  }
+
+  ARBITER_OUT_OF_LINE bool arbitratorCommitment(std::int32_t i) {
+    const Slot& sl = slot(i);
+    bool value = false;
+    const auto k = persist(i).activeChild;
+    if (k >= 0 && sl.kind == NodeKind::Sequence) {
+      value = committed(child(i, k)) || (k + 1 < sl.childCount && invocation(child(i, k + 1)));  // Q1
+    } else if (k >= 0) {
+      for (std::int32_t j = 0; j < sl.childCount && !value; ++j) value = applicable(child(i, j));  // A2
     }
-    s.commitment = value ? 1 : 0;
-    if (auto* r = record(i)) r->commitment = value ? Truth::True : Truth::False;
+    return rememberCommitment(i, value);
+  }
+
+  bool rememberCommitment(std::int32_t i, bool value) noexcept {
+    auto& s = scratch(i);
+    s.commitmentAt = epoch_;
+    s.commitment = value;
+    if (tracing_) record(i)->commitment = value ? Truth::True : Truth::False;
     return value;
   }
 
@@ -397,10 +484,13 @@ class Graph {
 
   bool evaluate(std::int32_t i) {
     auto& s = scratch(i);
-    if (s.evaluated) return s.accepted;
-    s.evaluated = true;
+    if (s.evaluatedAt == epoch_) return s.accepted;
+    s.evaluatedAt = epoch_;
+    s.accepted = false;
+    s.selectedChild = -1;
+    s.leaf = -1;
     const bool accepted = slot(i).behavior ? evaluateBehavior(i) : select(i);
-    scratch(i).accepted = accepted;
+    s.accepted = accepted;
     return accepted;
   }
 
@@ -410,41 +500,51 @@ class Graph {
     if (!guarded(i, [&] { command = sl.behavior->command(*env_, now_); })) {
       return fail(i, Outcome::CommandThrew, "command() threw");
     }
-    Verdict verdict = Verdict::accept("trusted: exempt from verification");  // V2
-    if (!sl.node->contracts().trusted) {
-      bool threw = true;
-      try {
-        verdict = verifier_(*env_, *command, now_);
-        threw = false;
-      } catch (const std::exception& e) {
-        if (auto* r = record(i)) r->exception.assign(e.what());
-      } catch (...) {
-        if (auto* r = record(i)) r->exception.assign("unknown exception (not derived from std::exception)");
+    if (sl.contracts.trusted) {  // V2
+      if (auto* r = record(i)) {
+        r->outcome = Outcome::Accepted;
+        r->reason.assign("trusted: exempt from verification");
       }
-      if (threw) return fail(i, Outcome::VerifierThrew, "the verifier threw on this command");  // V3
+    } else if (!verify(i, *command)) {
+      return false;
     }
-    if (auto* r = record(i)) {
-      r->outcome = verdict.accepted ? Outcome::Accepted : Outcome::Rejected;
-      r->reason = verdict.reason;
-    }
-    if (!verdict.accepted) return false;
     scratch(i).leaf = i;
     return true;
+  }
+
+  // V1, V3: one verifier call on node i's command; a throwing verifier rejects it.
+  bool verify(std::int32_t i, const Cmd& command) {
+    try {
+      const Verdict verdict = verifier_(*env_, command, now_);
+      if (auto* r = record(i)) {
+        r->outcome = verdict.accepted ? Outcome::Accepted : Outcome::Rejected;
+        r->reason = verdict.reason;
+      }
+      return verdict.accepted;
+    } catch (const std::exception& e) {
+      if (auto* r = record(i)) r->exception.assign(e.what());
+    } catch (...) {
+      if (auto* r = record(i)) r->exception.assign("unknown exception (not derived from std::exception)");
+    }
+    return fail(i, Outcome::VerifierThrew, "the verifier threw on this command");  // V3
   }
 
   bool choose(std::int32_t i, std::int32_t option, Selection why) noexcept {
     auto& s = scratch(i);
     s.selectedChild = option;
     s.leaf = scratch(child(i, option)).leaf;
-    if (auto* r = record(i)) {
-      r->outcome = Outcome::Accepted;
-      r->selection = why;
-      r->selectedOption = option;
-      r->reason.assign(toString(why));
-      r->reason.append(": ");
-      r->reason.append(slot(child(i, option)).node->name());
-    }
+    if (tracing_) traceChoice(i, option, why);
     return true;
+  }
+
+  ARBITER_OUT_OF_LINE void traceChoice(std::int32_t i, std::int32_t option, Selection why) noexcept {
+    auto* r = record(i);
+    r->outcome = Outcome::Accepted;
+    r->selection = why;
+    r->selectedOption = option;
+    r->reason.assign(toString(why));
+    r->reason.append(": ");
+    r->reason.append(slot(child(i, option)).name);
   }
 
   // ----- selection (A3-A5, P1, Q2-Q4, R1-R3, K1-K5) ----------------------------------------
@@ -576,44 +676,51 @@ class Graph {
 
   // ----- state update and lifecycle (G1, L1-L4) ------------------------------------------
 
+  // The new path (G2) is compared with the old one, kept in path_: both start at the root, so
+  // they share a prefix and differ below it. The prefix stays in control (L3); only the old
+  // tail loses control and only the new tail gains it.
   void commit(bool decided) {
-    oldPath_.clear();
-    for (std::int32_t i = persist(0).inControl ? 0 : -1; i >= 0;) {
-      oldPath_.push_back(i);
-      const auto k = persist(i).activeChild;
-      i = (k >= 0 && !slot(i).behavior) ? child(i, k) : -1;
-    }
-    newPath_.clear();
+    std::size_t newLength = 0;
     for (std::int32_t i = decided ? 0 : -1; i >= 0;) {
-      newPath_.push_back(i);
-      scratch(i).onNewPath = true;
+      newPath_[newLength++] = i;
       const auto k = scratch(i).selectedChild;
       i = (k >= 0 && !slot(i).behavior) ? child(i, k) : -1;
     }
+    std::size_t shared = 0;
+    while (shared < pathLength_ && shared < newLength && path_[shared] == newPath_[shared]) ++shared;
     // L2: nodes leaving control lose it, deepest first, before anyone gains it.
-    for (auto it = oldPath_.rbegin(); it != oldPath_.rend(); ++it) {
-      const auto i = *it;
-      if (scratch(i).onNewPath) continue;
+    for (std::size_t d = pathLength_; d-- > shared;) {
+      const auto i = path_[d];
       guarded(i, [&] { slot(i).node->loseControl(*env_, now_); });
       persist(i).inControl = false;
       persist(i).activeChild = -1;
       persist(i).activeSince = Time{0.0};  // G1: no active option, no time
       if (auto* r = record(i)) r->lostControl = true;
     }
+    // G1: the last node of the shared prefix changes its active option if the paths part below it.
+    if (shared > 0 && shared < newLength) {
+      auto& p = persist(newPath_[shared - 1]);
+      p.activeChild = scratch(newPath_[shared - 1]).selectedChild;
+      p.activeSince = now_;  // K4's clock
+    }
+    if (tracing_) {
+      for (std::size_t d = 0; d < shared; ++d) record(newPath_[d])->activeAfter = true;
+    }
     // L1: nodes entering control gain it, root first. G1: the new active path.
-    for (const auto i : newPath_) {
+    for (std::size_t d = shared; d < newLength; ++d) {
+      const auto i = newPath_[d];
       auto& p = persist(i);
       if (!slot(i).behavior) {
-        const auto k = scratch(i).selectedChild;
-        if (!(p.inControl && p.activeChild == k)) p.activeSince = now_;  // K4's clock
-        p.activeChild = k;
+        p.activeChild = scratch(i).selectedChild;
+        p.activeSince = now_;  // K4's clock
       }
       if (auto* r = record(i)) r->activeAfter = true;
-      if (p.inControl) continue;
       p.inControl = true;
       guarded(i, [&] { slot(i).node->gainControl(*env_, now_); });
       if (auto* r = record(i)) r->gainedControl = true;
+      path_[d] = i;
     }
+    pathLength_ = newLength;
   }
 
   NodePtr root_;
@@ -626,9 +733,14 @@ class Graph {
   std::vector<Persistent> persist_;
   std::vector<std::optional<Cmd>> commands_;
   std::vector<std::int32_t> candidates_;  // random arbitrators: a slice per arbitrator, as childIndex_
-  std::vector<std::int32_t> oldPath_;
-  std::vector<std::int32_t> newPath_;
+  std::vector<std::int32_t> path_;        // the nodes in control, root first (G1); pathLength_ of them
+  std::size_t pathLength_ = 0;
+  std::vector<std::int32_t> newPath_;     // commit()'s new path
+  std::vector<std::uint8_t> recorded_;    // per node: its trace record was written since it was cleared
+  std::vector<std::int32_t> dirty_;       // the nodes with recorded_ set; dirtyCount_ of them
+  std::size_t dirtyCount_ = 0;
   DecisionTrace trace_;
+  std::uint32_t epoch_ = 0;  // memo generation (S1), one per tick
   std::uint64_t tickCount_ = 0;
   const Env* env_ = nullptr;
   Time now_{0.0};
