@@ -90,15 +90,12 @@ class Graph {
     if (!verifier_) throw std::invalid_argument("arbiter: Graph needs a verifier (use acceptAll())");
     build();
     const auto n = slots_.size();
-    scratch_.resize(n);
-    persist_.resize(n);
     commands_.resize(n);
     trace_.nodes.resize(n);
     std::size_t deepest = 0;
     for (const auto& slot : slots_) deepest = std::max<std::size_t>(deepest, static_cast<std::size_t>(slot.depth) + 1);
     candidates_.resize(childIndex_.size());
     path_.assign(deepest, -1);
-    newPath_.assign(deepest, -1);
     recorded_.assign(n, 0);
     dirty_.assign(n, -1);
     initialiseState();
@@ -131,20 +128,21 @@ class Graph {
     if (!applicableRoot) fail(0, Outcome::NoDecision, "the root is not applicable");
     commit(decided);
 
-    Decision<Cmd> decision;
-    if (decided) {
-      decision.leaf = scratch_[0].leaf;
-      decision.command = *commands_[static_cast<std::size_t>(decision.leaf)];
-      decision.reason.assign(slots_[static_cast<std::size_t>(decision.leaf)].name);
-    } else {
-      decision.reason.assign("no decision: ");
-      if (tracing_) decision.reason.append(trace_.nodes[0].reason.view());
-      else decision.reason.append("no option of the root is applicable and accepted");
-    }
-    trace_.decided = decided;
-    trace_.selectedLeaf = decision.leaf;
-    trace_.summary = decision.reason;
     env_ = nullptr;
+    trace_.decided = decided;
+    if (decided) {
+      const auto leaf = slots_[0].leaf;
+      const auto at = static_cast<std::size_t>(leaf);
+      trace_.selectedLeaf = leaf;
+      trace_.summary = names_[at];
+      return Decision<Cmd>{commands_[at], leaf, names_[at]};
+    }
+    Decision<Cmd> decision;
+    decision.reason.assign("no decision: ");
+    if (tracing_) decision.reason.append(trace_.nodes[0].reason.view());
+    else decision.reason.append("no option of the root is applicable and accepted");
+    trace_.selectedLeaf = -1;
+    trace_.summary = decision.reason;
     return decision;
   }
 
@@ -176,7 +174,7 @@ class Graph {
     }
     return -1;
   }
-  [[nodiscard]] bool inControl(std::int32_t index) const { return persist_.at(static_cast<std::size_t>(index)).inControl; }
+  [[nodiscard]] bool inControl(std::int32_t index) const { return slots_.at(static_cast<std::size_t>(index)).inControl; }
   /// Node indices in control, root first; empty when the last tick had no decision.
   [[nodiscard]] std::vector<std::int32_t> activePath() const {
     return std::vector<std::int32_t>(path_.begin(), path_.begin() + static_cast<std::ptrdiff_t>(pathLength_));
@@ -184,9 +182,9 @@ class Graph {
 
   [[nodiscard]] GraphState state() const {
     GraphState s;
-    s.rootInControl = persist_[0].inControl;
+    s.rootInControl = slots_[0].inControl;
     s.tick = tickCount_;
-    for (const auto& p : persist_) {
+    for (const auto& p : slots_) {
       s.activeOption.push_back(p.activeChild);
       s.activeSince.push_back(p.activeSince.count());
       s.rng.push_back(p.rng);
@@ -224,25 +222,46 @@ class Graph {
       }
     }
     for (std::size_t i = 0; i < n; ++i) {
-      persist_[i].inControl = onPath[i];
-      persist_[i].activeChild = state.activeOption[i];
+      slots_[i].inControl = onPath[i];
+      slots_[i].activeChild = state.activeOption[i];
       // G1: only an arbitrator with an active option has a time; any other value is dropped.
-      persist_[i].activeSince = Time{state.activeOption[i] >= 0 ? state.activeSince[i] : 0.0};
-      persist_[i].rng = state.rng[i];
+      slots_[i].activeSince = Time{state.activeOption[i] >= 0 ? state.activeSince[i] : 0.0};
+      slots_[i].rng = state.rng[i];
     }
     rebuildPath();
     tickCount_ = state.tick;
   }
 
  private:
-  // What a tick reads of a node, hot fields first.
+  // Everything the kernel keeps of one node, in one place: a tick that touches a node finds its
+  // structure, this tick's memo and its state together. Hot fields first.
   struct Slot {
+    // Structure, fixed at construction.
     Behavior<Env, Cmd>* behavior = nullptr;  // set for leaves
     const std::int32_t* children = nullptr;   // node indices of the options (into childIndex_)
     std::int32_t childCount = 0;
     NodeKind kind = NodeKind::Behavior;
     OptionFlags flags;  // as an option of the parent
     Contracts contracts;
+
+    // Memo of this tick (S1). Each value carries the epoch of the tick that computed it and
+    // counts only in that tick, so a new tick needs no clearing.
+    std::uint32_t invocationAt = 0;  // epoch in which `invocation` was computed
+    std::uint32_t commitmentAt = 0;  // epoch in which `commitment` was computed
+    std::uint32_t evaluatedAt = 0;   // epoch in which the evaluation ran; the three after `accepted` belong to it
+    bool invocation = false;
+    bool commitment = false;
+    bool accepted = false;
+    std::int32_t selectedChild = -1;  // arbitrators: option index chosen in this tick
+    std::int32_t leaf = -1;           // node index of the behavior whose command this node yields
+
+    // State between ticks (G1).
+    bool inControl = false;
+    std::int32_t activeChild = -1;  // option index
+    Time activeSince{0.0};
+    std::uint64_t rng = 0;
+
+    // Structure, rarely read.
     double weight = 1.0;
     const CostEstimator<Env, Cmd>* estimator = nullptr;  // as an option of a cost parent
     double hysteresis = 0.0;
@@ -252,26 +271,6 @@ class Graph {
     std::int32_t firstChild = 0;  // into childIndex_
     std::int32_t parent = -1;
     std::int32_t depth = 0;
-  };
-
-  // Memo of one tick (S1). Each value carries the epoch of the tick that computed it and counts
-  // only in that tick, so a new tick needs no clearing of the table.
-  struct Scratch {
-    std::uint32_t invocationAt = 0;  // epoch in which `invocation` was computed
-    std::uint32_t commitmentAt = 0;  // epoch in which `commitment` was computed
-    std::uint32_t evaluatedAt = 0;   // epoch in which the evaluation ran; the fields below belong to it
-    bool invocation = false;
-    bool commitment = false;
-    bool accepted = false;
-    std::int32_t selectedChild = -1;  // arbitrators: option index chosen in this tick
-    std::int32_t leaf = -1;           // node index of the behavior whose command this node yields
-  };
-
-  struct Persistent {
-    bool inControl = false;
-    std::int32_t activeChild = -1;  // option index
-    Time activeSince{0.0};
-    std::uint64_t rng = 0;
   };
 
   // ----- construction ---------------------------------------------------------------------
@@ -316,13 +315,18 @@ class Graph {
     }
     // childIndex_ no longer grows: the slots can point into it.
     for (auto& sl : slots_) sl.children = childIndex_.data() + sl.firstChild;
+    names_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) names_[i].assign(slots_[i].name);
   }
 
   void initialiseState() {
     tickCount_ = 0;
     for (std::size_t i = 0; i < slots_.size(); ++i) {
-      persist_[i] = Persistent{};
-      persist_[i].rng = structure_[i].seed;
+      auto& sl = slots_[i];
+      sl.inControl = false;
+      sl.activeChild = -1;
+      sl.activeSince = Time{0.0};
+      sl.rng = structure_[i].seed;
     }
     pathLength_ = 0;
   }
@@ -330,9 +334,9 @@ class Graph {
   // The path in control (G1), root first, from the persistent state.
   void rebuildPath() {
     pathLength_ = 0;
-    for (std::int32_t i = persist_[0].inControl ? 0 : -1; i >= 0;) {
+    for (std::int32_t i = slots_[0].inControl ? 0 : -1; i >= 0;) {
       path_[pathLength_++] = i;
-      const auto k = persist(i).activeChild;
+      const auto k = slot(i).activeChild;
       i = (k >= 0 && !slot(i).behavior) ? child(i, k) : -1;
     }
   }
@@ -341,7 +345,7 @@ class Graph {
   // explicitly, so a value of 2^32 ticks ago can never pass for a current one.
   void newEpoch() noexcept {
     if (++epoch_ == 0) {
-      for (auto& s : scratch_) s.invocationAt = s.commitmentAt = s.evaluatedAt = 0;
+      for (auto& sl : slots_) sl.invocationAt = sl.commitmentAt = sl.evaluatedAt = 0;
       epoch_ = 1;
     }
   }
@@ -351,8 +355,7 @@ class Graph {
   [[nodiscard]] std::int32_t child(std::int32_t node, std::int32_t option) const noexcept {
     return slots_[static_cast<std::size_t>(node)].children[option];
   }
-  Scratch& scratch(std::int32_t i) noexcept { return scratch_[static_cast<std::size_t>(i)]; }
-  Persistent& persist(std::int32_t i) noexcept { return persist_[static_cast<std::size_t>(i)]; }
+  Slot& slot(std::int32_t i) noexcept { return slots_[static_cast<std::size_t>(i)]; }
   const Slot& slot(std::int32_t i) const noexcept { return slots_[static_cast<std::size_t>(i)]; }
   // The trace record of node i, or null with the trace off. The first write in a tick notes
   // the record, so that the next traced tick clears exactly the records written.
@@ -391,7 +394,7 @@ class Graph {
   }
 
   bool fail(std::int32_t i, Outcome outcome, std::string_view reason) noexcept {
-    scratch(i).selectedChild = -1;
+    slot(i).selectedChild = -1;
     if (auto* r = record(i)) {
       r->outcome = outcome;
       r->reason.assign(reason);
@@ -401,14 +404,14 @@ class Graph {
 
   // ----- conditions (S1, A1, A2, Q1) --------------------------------------------------------
 
-  [[nodiscard]] bool wasActive(std::int32_t i) const noexcept { return persist_[static_cast<std::size_t>(i)].inControl; }
+  [[nodiscard]] bool wasActive(std::int32_t i) const noexcept { return slot(i).inControl; }
 
   // Each condition is remembered for the rest of the tick (S1). Behaviors and arbitrators take
   // separate paths so that the frequent memo hit stays small enough to inline.
   ARBITER_HOT_INLINE bool invocation(std::int32_t i) {
-    const auto& s = scratch(i);
-    if (s.invocationAt == epoch_) return s.invocation;
-    return slot(i).behavior ? behaviorInvocation(i) : arbitratorInvocation(i);
+    const Slot& sl = slot(i);
+    if (sl.invocationAt == epoch_) return sl.invocation;
+    return sl.behavior ? behaviorInvocation(i) : arbitratorInvocation(i);
   }
 
   ARBITER_OUT_OF_LINE bool behaviorInvocation(std::int32_t i) {
@@ -432,18 +435,18 @@ class Graph {
   }
 
   bool rememberInvocation(std::int32_t i, bool value) noexcept {
-    auto& s = scratch(i);
-    s.invocationAt = epoch_;
-    s.invocation = value;
+    auto& sl = slot(i);
+    sl.invocationAt = epoch_;
+    sl.invocation = value;
     if (tracing_) record(i)->invocation = value ? Truth::True : Truth::False;
     return value;
   }
 
   // Only asked of nodes in control (A2): an inactive node has nothing to commit to.
   ARBITER_HOT_INLINE bool commitment(std::int32_t i) {
-    const auto& s = scratch(i);
-    if (s.commitmentAt == epoch_) return s.commitment;
-    return slot(i).behavior ? behaviorCommitment(i) : arbitratorCommitment(i);
+    const Slot& sl = slot(i);
+    if (sl.commitmentAt == epoch_) return sl.commitment;
+    return sl.behavior ? behaviorCommitment(i) : arbitratorCommitment(i);
   }
 
   ARBITER_OUT_OF_LINE bool behaviorCommitment(std::int32_t i) {
@@ -458,7 +461,7 @@ class Graph {
   ARBITER_OUT_OF_LINE bool arbitratorCommitment(std::int32_t i) {
     const Slot& sl = slot(i);
     bool value = false;
-    const auto k = persist(i).activeChild;
+    const auto k = sl.activeChild;
     if (k >= 0 && sl.kind == NodeKind::Sequence) {
       value = committed(child(i, k)) || (k + 1 < sl.childCount && invocation(child(i, k + 1)));  // Q1
     } else if (k >= 0) {
@@ -468,34 +471,34 @@ class Graph {
   }
 
   bool rememberCommitment(std::int32_t i, bool value) noexcept {
-    auto& s = scratch(i);
-    s.commitmentAt = epoch_;
-    s.commitment = value;
+    auto& sl = slot(i);
+    sl.commitmentAt = epoch_;
+    sl.commitment = value;
     if (tracing_) record(i)->commitment = value ? Truth::True : Truth::False;
     return value;
   }
 
   // A3: active and its commitment holds.
-  bool committed(std::int32_t i) { return wasActive(i) && commitment(i); }
+  ARBITER_HOT_INLINE bool committed(std::int32_t i) { return wasActive(i) && commitment(i); }
   // A3: committed, or invocable; evaluated left to right with short-circuit (S2).
-  bool applicable(std::int32_t i) { return committed(i) || invocation(i); }
+  ARBITER_HOT_INLINE bool applicable(std::int32_t i) { return committed(i) || invocation(i); }
 
   // ----- evaluation (V1-V3) --------------------------------------------------------------
 
   bool evaluate(std::int32_t i) {
-    auto& s = scratch(i);
-    if (s.evaluatedAt == epoch_) return s.accepted;
-    s.evaluatedAt = epoch_;
-    s.accepted = false;
-    s.selectedChild = -1;
-    s.leaf = -1;
-    const bool accepted = slot(i).behavior ? evaluateBehavior(i) : select(i);
-    s.accepted = accepted;
+    auto& sl = slot(i);
+    if (sl.evaluatedAt == epoch_) return sl.accepted;
+    sl.evaluatedAt = epoch_;
+    sl.accepted = false;
+    sl.selectedChild = -1;
+    sl.leaf = -1;
+    const bool accepted = sl.behavior ? evaluateBehavior(i) : select(i);
+    sl.accepted = accepted;
     return accepted;
   }
 
   bool evaluateBehavior(std::int32_t i) {
-    const Slot& sl = slot(i);
+    Slot& sl = slot(i);
     auto& command = commands_[static_cast<std::size_t>(i)];
     if (!guarded(i, [&] { command = sl.behavior->command(*env_, now_); })) {
       return fail(i, Outcome::CommandThrew, "command() threw");
@@ -508,7 +511,7 @@ class Graph {
     } else if (!verify(i, *command)) {
       return false;
     }
-    scratch(i).leaf = i;
+    sl.leaf = i;
     return true;
   }
 
@@ -530,9 +533,9 @@ class Graph {
   }
 
   bool choose(std::int32_t i, std::int32_t option, Selection why) noexcept {
-    auto& s = scratch(i);
-    s.selectedChild = option;
-    s.leaf = scratch(child(i, option)).leaf;
+    auto& sl = slot(i);
+    sl.selectedChild = option;
+    sl.leaf = slot(sl.children[option]).leaf;
     if (tracing_) traceChoice(i, option, why);
     return true;
   }
@@ -556,14 +559,14 @@ class Graph {
 
     // A4: the active option is held first when it is committed and not interruptable, or (K4)
     // while a cost arbitrator's dwell time runs and it is applicable.
-    const std::int32_t active = persist(i).activeChild;
+    const std::int32_t active = sl.activeChild;
     std::int32_t heldFailed = -1;
     if (active >= 0) {
       const std::int32_t c = child(i, active);
       Selection why = Selection::None;
       if (committed(c) && !slot(c).flags.interruptable()) {
         why = Selection::Held;
-      } else if (sl.kind == NodeKind::Cost && sl.minDwell > Time{0.0} && now_ - persist(i).activeSince < sl.minDwell &&
+      } else if (sl.kind == NodeKind::Cost && sl.minDwell > Time{0.0} && now_ - sl.activeSince < sl.minDwell &&
                  applicable(c)) {
         why = Selection::Dwell;
       }
@@ -599,7 +602,7 @@ class Graph {
       const std::int32_t c = child(i, k);
       if (!applicable(c) || !evaluate(c)) continue;  // K1
       double cost = 0.0;
-      const auto& command = *commands_[static_cast<std::size_t>(scratch(c).leaf)];
+      const auto& command = *commands_[static_cast<std::size_t>(slot(c).leaf)];
       if (!guarded(c, [&] { cost = (*slot(c).estimator)(*env_, command, now_); })) {
         fail(c, Outcome::CostFailed, "the cost estimator threw");  // K2
         continue;
@@ -625,7 +628,7 @@ class Graph {
   }
 
   bool selectRandom(std::int32_t i, std::int32_t skip) {
-    const Slot& sl = slot(i);
+    Slot& sl = slot(i);
     // Each arbitrator owns the slice of the candidate pool beside its options, so a nested
     // random arbitrator evaluated from within this loop cannot disturb it.
     std::int32_t* candidates = candidates_.data() + sl.firstChild;
@@ -636,7 +639,7 @@ class Graph {
     while (count > 0) {
       double total = 0.0;
       for (std::int32_t n = 0; n < count; ++n) total += slot(child(i, candidates[n])).weight;
-      const double target = unitInterval(splitmix64(persist(i).rng)) * total;  // R1
+      const double target = unitInterval(splitmix64(sl.rng)) * total;  // R1
       std::int32_t pick = count - 1;
       double cumulative = 0.0;
       for (std::int32_t n = 0; n < count; ++n) {
@@ -657,7 +660,7 @@ class Graph {
   bool selectSequence(std::int32_t i) {
     const Slot& sl = slot(i);
     if (sl.childCount == 0) return fail(i, Outcome::NoDecision, "no steps");
-    const std::int32_t k = persist(i).activeChild;
+    const std::int32_t k = sl.activeChild;
     if (k >= 0 && commitment(i)) {
       const std::int32_t current = child(i, k);
       if (committed(current)) {  // Q3: stay while the step's commitment holds
@@ -680,47 +683,52 @@ class Graph {
   // they share a prefix and differ below it. The prefix stays in control (L3); only the old
   // tail loses control and only the new tail gains it.
   void commit(bool decided) {
-    std::size_t newLength = 0;
-    for (std::int32_t i = decided ? 0 : -1; i >= 0;) {
-      newPath_[newLength++] = i;
-      const auto k = scratch(i).selectedChild;
-      i = (k >= 0 && !slot(i).behavior) ? child(i, k) : -1;
-    }
+    // The shared prefix. An accepted arbitrator has a selected option and a behavior none, so
+    // the walk ends at the behavior.
     std::size_t shared = 0;
-    while (shared < pathLength_ && shared < newLength && path_[shared] == newPath_[shared]) ++shared;
+    std::int32_t i = decided ? 0 : -1;
+    while (i >= 0 && shared < pathLength_ && path_[shared] == i) {
+      const auto k = slot(i).selectedChild;
+      i = k >= 0 ? child(i, k) : -1;
+      ++shared;
+    }
     // L2: nodes leaving control lose it, deepest first, before anyone gains it.
     for (std::size_t d = pathLength_; d-- > shared;) {
-      const auto i = path_[d];
-      guarded(i, [&] { slot(i).node->loseControl(*env_, now_); });
-      persist(i).inControl = false;
-      persist(i).activeChild = -1;
-      persist(i).activeSince = Time{0.0};  // G1: no active option, no time
-      if (auto* r = record(i)) r->lostControl = true;
+      const auto j = path_[d];
+      auto& sl = slot(j);
+      guarded(j, [&] { sl.node->loseControl(*env_, now_); });
+      sl.inControl = false;
+      sl.activeChild = -1;
+      sl.activeSince = Time{0.0};  // G1: no active option, no time
+      if (auto* r = record(j)) r->lostControl = true;
     }
     // G1: the last node of the shared prefix changes its active option if the paths part below it.
-    if (shared > 0 && shared < newLength) {
-      auto& p = persist(newPath_[shared - 1]);
-      p.activeChild = scratch(newPath_[shared - 1]).selectedChild;
-      p.activeSince = now_;  // K4's clock
+    if (shared > 0 && i >= 0) {
+      auto& sl = slot(path_[shared - 1]);
+      sl.activeChild = sl.selectedChild;
+      sl.activeSince = now_;  // K4's clock
     }
     if (tracing_) {
-      for (std::size_t d = 0; d < shared; ++d) record(newPath_[d])->activeAfter = true;
+      for (std::size_t d = 0; d < shared; ++d) record(path_[d])->activeAfter = true;
     }
-    // L1: nodes entering control gain it, root first. G1: the new active path.
-    for (std::size_t d = shared; d < newLength; ++d) {
-      const auto i = newPath_[d];
-      auto& p = persist(i);
-      if (!slot(i).behavior) {
-        p.activeChild = scratch(i).selectedChild;
-        p.activeSince = now_;  // K4's clock
+    // L1: nodes entering control gain it, root first (the rest of the new path). G1: the new
+    // active path.
+    std::size_t length = shared;
+    while (i >= 0) {
+      auto& sl = slot(i);
+      const auto k = sl.selectedChild;
+      if (k >= 0) {
+        sl.activeChild = k;
+        sl.activeSince = now_;  // K4's clock
       }
       if (auto* r = record(i)) r->activeAfter = true;
-      p.inControl = true;
-      guarded(i, [&] { slot(i).node->gainControl(*env_, now_); });
+      sl.inControl = true;
+      guarded(i, [&] { sl.node->gainControl(*env_, now_); });
       if (auto* r = record(i)) r->gainedControl = true;
-      path_[d] = i;
+      path_[length++] = i;
+      i = k >= 0 ? sl.children[k] : -1;
     }
-    pathLength_ = newLength;
+    pathLength_ = length;
   }
 
   NodePtr root_;
@@ -729,13 +737,11 @@ class Graph {
   std::vector<Slot> slots_;
   std::vector<std::int32_t> childIndex_;
   GraphStructure structure_;
-  std::vector<Scratch> scratch_;
-  std::vector<Persistent> persist_;
   std::vector<std::optional<Cmd>> commands_;
+  std::vector<Reason> names_;  // each node's name as a decision's reason, made once
   std::vector<std::int32_t> candidates_;  // random arbitrators: a slice per arbitrator, as childIndex_
   std::vector<std::int32_t> path_;        // the nodes in control, root first (G1); pathLength_ of them
   std::size_t pathLength_ = 0;
-  std::vector<std::int32_t> newPath_;     // commit()'s new path
   std::vector<std::uint8_t> recorded_;    // per node: its trace record was written since it was cleared
   std::vector<std::int32_t> dirty_;       // the nodes with recorded_ set; dirtyCount_ of them
   std::size_t dirtyCount_ = 0;
