@@ -29,21 +29,6 @@ std::string_view toString(Outcome value) noexcept {
   return "?";
 }
 
-std::string_view toString(Selection value) noexcept {
-  switch (value) {
-    case Selection::None: return "none";
-    case Selection::Held: return "held (committed, not interruptable)";
-    case Selection::Dwell: return "held (minimum dwell time)";
-    case Selection::FirstApplicable: return "first applicable";
-    case Selection::LowestCost: return "lowest cost";
-    case Selection::RandomDraw: return "random draw";
-    case Selection::SequenceEnter: return "sequence entered";
-    case Selection::SequenceContinue: return "sequence step continues";
-    case Selection::SequenceAdvance: return "sequence advanced";
-  }
-  return "?";
-}
-
 namespace {
 
 std::string contractsText(const Contracts& c) {

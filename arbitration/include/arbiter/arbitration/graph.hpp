@@ -11,6 +11,7 @@
 // changed tail is walked, and the trace clears only the records the previous traced tick wrote.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -61,6 +62,16 @@ struct GraphOptions {
   bool trace = true;
 };
 
+/// "<why>: " for each Selection, the start of an arbitrator's reason in the trace.
+inline constexpr auto kChoiceReasonPrefix = [] {
+  std::array<Reason, std::size(kSelectionText)> prefixes{};
+  for (std::size_t k = 0; k < prefixes.size(); ++k) {
+    prefixes[k].assign(kSelectionText[k]);
+    prefixes[k].append(": ");
+  }
+  return prefixes;
+}();
+
 /// splitmix64 (Steele, Lea, Flood 2014): the random arbitrators' generator (R1). Specified
 /// bit for bit in docs/semantics.md so that every back-end draws the same numbers.
 constexpr std::uint64_t splitmix64(std::uint64_t& state) noexcept {
@@ -93,7 +104,7 @@ class Graph {
     commands_.resize(n);
     trace_.nodes.resize(n);
     std::size_t deepest = 0;
-    for (const auto& slot : slots_) deepest = std::max<std::size_t>(deepest, static_cast<std::size_t>(slot.depth) + 1);
+    for (const auto& info : structure_) deepest = std::max<std::size_t>(deepest, static_cast<std::size_t>(info.depth) + 1);
     candidates_.resize(childIndex_.size());
     path_.assign(deepest, -1);
     recorded_.assign(n, 0);
@@ -113,14 +124,21 @@ class Graph {
     trace_.tick = tickCount_;
     trace_.time = now;
     if (tracing_) {
-      // Only the records the last traced tick wrote need clearing; the others are clear.
+      // Only the records the last traced tick wrote need clearing; the others are clear. Then
+      // the nodes in control are noted first.
+      NodeRecord* records = trace_.nodes.data();
       for (std::size_t k = 0; k < dirtyCount_; ++k) {
         const auto i = static_cast<std::size_t>(dirty_[k]);
-        trace_.nodes[i].clear(false);
+        records[i].clear(false);
         recorded_[i] = 0;
       }
-      dirtyCount_ = 0;
-      for (std::size_t d = 0; d < pathLength_; ++d) record(path_[d])->activeBefore = true;
+      for (std::size_t d = 0; d < pathLength_; ++d) {
+        const auto i = path_[d];
+        records[static_cast<std::size_t>(i)].activeBefore = true;
+        recorded_[static_cast<std::size_t>(i)] = 1;
+        dirty_[d] = i;
+      }
+      dirtyCount_ = pathLength_;
     }
 
     const bool applicableRoot = applicable(0);
@@ -235,10 +253,11 @@ class Graph {
  private:
   // Everything the kernel keeps of one node, in one place: a tick that touches a node finds its
   // structure, this tick's memo and its state together. Hot fields first.
-  struct Slot {
+  struct alignas(64) Slot {  // 128 bytes: an index becomes an address with one shift
     // Structure, fixed at construction.
     Behavior<Env, Cmd>* behavior = nullptr;  // set for leaves
     const std::int32_t* children = nullptr;   // node indices of the options (into childIndex_)
+    NodeType* node = nullptr;
     std::int32_t childCount = 0;
     NodeKind kind = NodeKind::Behavior;
     OptionFlags flags;  // as an option of the parent
@@ -248,29 +267,26 @@ class Graph {
     // counts only in that tick, so a new tick needs no clearing.
     std::uint32_t invocationAt = 0;  // epoch in which `invocation` was computed
     std::uint32_t commitmentAt = 0;  // epoch in which `commitment` was computed
-    std::uint32_t evaluatedAt = 0;   // epoch in which the evaluation ran; the three after `accepted` belong to it
+    std::uint32_t evaluatedAt = 0;   // epoch in which the evaluation ran; `accepted` belongs to it
     bool invocation = false;
     bool commitment = false;
     bool accepted = false;
-    std::int32_t selectedChild = -1;  // arbitrators: option index chosen in this tick
-    std::int32_t leaf = -1;           // node index of the behavior whose command this node yields
 
     // State between ticks (G1).
     bool inControl = false;
+
+    std::int32_t selectedChild = -1;  // arbitrators: option index chosen in this tick (-1 for behaviors)
+    std::int32_t leaf = -1;           // node index of the behavior whose command this node yields (accepted nodes)
+
     std::int32_t activeChild = -1;  // option index
     Time activeSince{0.0};
     std::uint64_t rng = 0;
 
-    // Structure, rarely read.
+    // Structure, read by some schemes only.
     double weight = 1.0;
     const CostEstimator<Env, Cmd>* estimator = nullptr;  // as an option of a cost parent
     double hysteresis = 0.0;
     Time minDwell{0.0};
-    NodeType* node = nullptr;
-    std::string_view name;  // the node's own name (stable for the node's life)
-    std::int32_t firstChild = 0;  // into childIndex_
-    std::int32_t parent = -1;
-    std::int32_t depth = 0;
   };
 
   // ----- construction ---------------------------------------------------------------------
@@ -280,21 +296,19 @@ class Graph {
     structure_ = std::move(described.structure);
     const auto n = structure_.size();
     slots_.resize(n);
+    std::vector<std::size_t> firstChild(n, 0);  // into childIndex_
     for (std::size_t i = 0; i < n; ++i) {
       const auto& info = structure_[i];
       auto* node = described.nodes[i];
       Slot& sl = slots_[i];
       sl.node = node;
-      sl.name = node->name();
       sl.contracts = node->contracts();
       sl.kind = info.kind;
-      sl.parent = info.parent;
-      sl.depth = info.depth;
       sl.flags = info.flags;
       sl.weight = info.weight;
       sl.hysteresis = info.hysteresis;
       sl.minDwell = Time{info.minDwell};
-      sl.firstChild = static_cast<std::int32_t>(childIndex_.size());
+      firstChild[i] = childIndex_.size();
       sl.childCount = static_cast<std::int32_t>(info.children.size());
       childIndex_.insert(childIndex_.end(), info.children.begin(), info.children.end());
       if (node->isBehavior()) {
@@ -314,9 +328,13 @@ class Graph {
       }
     }
     // childIndex_ no longer grows: the slots can point into it.
-    for (auto& sl : slots_) sl.children = childIndex_.data() + sl.firstChild;
+    for (std::size_t i = 0; i < n; ++i) {
+      auto& sl = slots_[i];
+      sl.children = childIndex_.data() + firstChild[i];
+      if (sl.behavior) sl.leaf = static_cast<std::int32_t>(i);  // a behavior's command is its own
+    }
     names_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) names_[i].assign(slots_[i].name);
+    for (std::size_t i = 0; i < n; ++i) names_[i].assign(slots_[i].node->name());
   }
 
   void initialiseState() {
@@ -427,9 +445,9 @@ class Graph {
     const Slot& sl = slot(i);
     bool value = false;
     if (sl.kind == NodeKind::Sequence) {
-      value = sl.childCount > 0 && invocation(child(i, 0));  // Q1
+      value = sl.childCount > 0 && invocation(sl.children[0]);  // Q1
     } else {
-      for (std::int32_t k = 0; k < sl.childCount && !value; ++k) value = invocation(child(i, k));  // A1
+      for (std::int32_t k = 0; k < sl.childCount && !value; ++k) value = invocation(sl.children[k]);  // A1
     }
     return rememberInvocation(i, value);
   }
@@ -463,9 +481,9 @@ class Graph {
     bool value = false;
     const auto k = sl.activeChild;
     if (k >= 0 && sl.kind == NodeKind::Sequence) {
-      value = committed(child(i, k)) || (k + 1 < sl.childCount && invocation(child(i, k + 1)));  // Q1
+      value = committed(sl.children[k]) || (k + 1 < sl.childCount && invocation(sl.children[k + 1]));  // Q1
     } else if (k >= 0) {
-      for (std::int32_t j = 0; j < sl.childCount && !value; ++j) value = applicable(child(i, j));  // A2
+      for (std::int32_t j = 0; j < sl.childCount && !value; ++j) value = applicable(sl.children[j]);  // A2
     }
     return rememberCommitment(i, value);
   }
@@ -485,20 +503,26 @@ class Graph {
 
   // ----- evaluation (V1-V3) --------------------------------------------------------------
 
-  bool evaluate(std::int32_t i) {
-    auto& sl = slot(i);
+  // A6, S1: each node is evaluated at most once per tick.
+  ARBITER_HOT_INLINE bool evaluate(std::int32_t i) {
+    const Slot& sl = slot(i);
     if (sl.evaluatedAt == epoch_) return sl.accepted;
-    sl.evaluatedAt = epoch_;
+    return sl.behavior ? evaluateBehavior(i) : evaluateArbitrator(i);
+  }
+
+  ARBITER_OUT_OF_LINE bool evaluateArbitrator(std::int32_t i) {
+    auto& sl = slot(i);
+    sl.evaluatedAt = epoch_;  // before select(): nothing below may evaluate it again
     sl.accepted = false;
-    sl.selectedChild = -1;
-    sl.leaf = -1;
-    const bool accepted = sl.behavior ? evaluateBehavior(i) : select(i);
+    const bool accepted = select(i);
     sl.accepted = accepted;
     return accepted;
   }
 
-  bool evaluateBehavior(std::int32_t i) {
+  ARBITER_OUT_OF_LINE bool evaluateBehavior(std::int32_t i) {
     Slot& sl = slot(i);
+    sl.evaluatedAt = epoch_;
+    sl.accepted = false;
     auto& command = commands_[static_cast<std::size_t>(i)];
     if (!guarded(i, [&] { command = sl.behavior->command(*env_, now_); })) {
       return fail(i, Outcome::CommandThrew, "command() threw");
@@ -511,7 +535,7 @@ class Graph {
     } else if (!verify(i, *command)) {
       return false;
     }
-    sl.leaf = i;
+    sl.accepted = true;
     return true;
   }
 
@@ -545,9 +569,8 @@ class Graph {
     r->outcome = Outcome::Accepted;
     r->selection = why;
     r->selectedOption = option;
-    r->reason.assign(toString(why));
-    r->reason.append(": ");
-    r->reason.append(slot(child(i, option)).name);
+    r->reason = kChoiceReasonPrefix[static_cast<std::size_t>(why)];
+    r->reason.append(names_[static_cast<std::size_t>(child(i, option))].view());
   }
 
   // ----- selection (A3-A5, P1, Q2-Q4, R1-R3, K1-K5) ----------------------------------------
@@ -585,9 +608,10 @@ class Graph {
   }
 
   bool selectPriority(std::int32_t i, std::int32_t skip) {
-    for (std::int32_t k = 0; k < slot(i).childCount; ++k) {
+    const Slot& sl = slot(i);
+    for (std::int32_t k = 0; k < sl.childCount; ++k) {
       if (k == skip) continue;
-      const std::int32_t c = child(i, k);
+      const std::int32_t c = sl.children[k];
       if (applicable(c) && evaluate(c)) return choose(i, k, Selection::FirstApplicable);  // P1
     }
     return fail(i, Outcome::NoDecision, "no option applicable and accepted");
@@ -599,7 +623,7 @@ class Graph {
     double bestCost = 0.0;
     for (std::int32_t k = 0; k < sl.childCount; ++k) {
       if (k == skip) continue;
-      const std::int32_t c = child(i, k);
+      const std::int32_t c = sl.children[k];
       if (!applicable(c) || !evaluate(c)) continue;  // K1
       double cost = 0.0;
       const auto& command = *commands_[static_cast<std::size_t>(slot(c).leaf)];
@@ -631,7 +655,7 @@ class Graph {
     Slot& sl = slot(i);
     // Each arbitrator owns the slice of the candidate pool beside its options, so a nested
     // random arbitrator evaluated from within this loop cannot disturb it.
-    std::int32_t* candidates = candidates_.data() + sl.firstChild;
+    std::int32_t* candidates = candidates_.data() + (sl.children - childIndex_.data());
     std::int32_t count = 0;
     for (std::int32_t k = 0; k < sl.childCount; ++k) {
       if (k != skip && applicable(child(i, k))) candidates[count++] = k;  // R2
@@ -708,8 +732,8 @@ class Graph {
       sl.activeChild = sl.selectedChild;
       sl.activeSince = now_;  // K4's clock
     }
-    if (tracing_) {
-      for (std::size_t d = 0; d < shared; ++d) record(path_[d])->activeAfter = true;
+    if (tracing_) {  // the shared prefix was in control before: its records are noted already
+      for (std::size_t d = 0; d < shared; ++d) trace_.nodes[static_cast<std::size_t>(path_[d])].activeAfter = true;
     }
     // L1: nodes entering control gain it, root first (the rest of the new path). G1: the new
     // active path.
@@ -738,7 +762,7 @@ class Graph {
   std::vector<std::int32_t> childIndex_;
   GraphStructure structure_;
   std::vector<std::optional<Cmd>> commands_;
-  std::vector<Reason> names_;  // each node's name as a decision's reason, made once
+  std::vector<Reason> names_;  // each node's name, as a decision's reason (made once)
   std::vector<std::int32_t> candidates_;  // random arbitrators: a slice per arbitrator, as childIndex_
   std::vector<std::int32_t> path_;        // the nodes in control, root first (G1); pathLength_ of them
   std::size_t pathLength_ = 0;

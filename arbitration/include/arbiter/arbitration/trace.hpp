@@ -4,7 +4,9 @@
 // each arbitrator chose what it chose. Plain data, no templates: printing (print.hpp) and
 // serialization (verification module) live outside.
 
+#include <cstddef>
 #include <cstdint>
+#include <iterator>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -46,39 +48,57 @@ enum class Selection : std::uint8_t {
 
 std::string_view toString(Truth value) noexcept;
 std::string_view toString(Outcome value) noexcept;
-std::string_view toString(Selection value) noexcept;
+
+/// What each Selection is called in traces, by enum value.
+inline constexpr std::string_view kSelectionText[] = {
+    "none",
+    "held (committed, not interruptable)",
+    "held (minimum dwell time)",
+    "first applicable",
+    "lowest cost",
+    "random draw",
+    "sequence entered",
+    "sequence step continues",
+    "sequence advanced",
+};
+
+constexpr std::string_view toString(Selection value) noexcept {
+  const auto k = static_cast<std::size_t>(value);
+  return k < std::size(kSelectionText) ? kSelectionText[k] : std::string_view("?");
+}
 
 struct NodeRecord {
+  // The small fields first and together: clear() then costs a few stores.
   Truth invocation = Truth::NotEvaluated;
   Truth commitment = Truth::NotEvaluated;
   Outcome outcome = Outcome::NotEvaluated;
-  Reason reason;            ///< the verifier's reason, or why the node failed
-  ExceptionText exception;  ///< the text of the last exception this node's calls threw
   bool hasCost = false;
-  double cost = 0.0;           ///< as estimated (cost arbitrator options only)
-  double effectiveCost = 0.0;  ///< cost minus the hysteresis margin for the active option (K3)
   bool activeBefore = false;   ///< in control before the tick
   bool activeAfter = false;    ///< in control after the tick
   bool gainedControl = false;  ///< gainControl was called in this tick
   bool lostControl = false;    ///< loseControl was called in this tick
   Selection selection = Selection::None;  ///< arbitrators: why `selectedOption` won
-  std::int32_t selectedOption = -1;       ///< arbitrators: index of the selected option, -1 none
   ContractViolation violations = ContractViolation::None;  ///< breaches seen this tick (C1-C4)
+  std::int32_t selectedOption = -1;       ///< arbitrators: index of the selected option, -1 none
+  double cost = 0.0;           ///< as estimated (cost arbitrator options only)
+  double effectiveCost = 0.0;  ///< cost minus the hysteresis margin for the active option (K3)
+  Reason reason;            ///< the verifier's reason, or why the node failed
+  ExceptionText exception;  ///< the text of the last exception this node's calls threw
 
   /// Back to the state of a new tick. Cheaper than assigning NodeRecord{}: the text buffers are
-  /// emptied, not overwritten (this runs for every node in every traced tick).
+  /// emptied, not overwritten (this runs for every node the last traced tick wrote).
   void clear(bool inControlBefore) noexcept {
     invocation = commitment = Truth::NotEvaluated;
     outcome = Outcome::NotEvaluated;
-    reason.clear();
-    exception.clear();
     hasCost = false;
-    cost = effectiveCost = 0.0;
     activeBefore = inControlBefore;
     activeAfter = gainedControl = lostControl = false;
     selection = Selection::None;
-    selectedOption = -1;
     violations = ContractViolation::None;
+    selectedOption = -1;
+    cost = effectiveCost = 0.0;
+    reason.clear();
+    exception.clear();
   }
 
   /// True when this node's evaluation failed (rejected, threw, cost failed, no decision).
