@@ -1,6 +1,7 @@
 #include "arbiter/geometry/map.hpp"
 
 #include <array>
+#include <cmath>
 #include <stdexcept>
 #include <utility>
 
@@ -18,6 +19,35 @@ std::string toString(RegulatoryElement::Kind kind) {
   return "other";
 }
 
+std::string toString(SignalColor color) {
+  switch (color) {
+    case SignalColor::Red: return "red";
+    case SignalColor::RedYellow: return "red_yellow";
+    case SignalColor::Yellow: return "yellow";
+    case SignalColor::Green: return "green";
+    case SignalColor::Inactive: return "inactive";
+  }
+  return "inactive";
+}
+
+double SignalProgram::cycleLength() const {
+  double total = 0.0;
+  for (const SignalPhase& p : phases) total += p.duration;
+  return total;
+}
+
+SignalColor SignalProgram::colorAt(double t) const {
+  const double cycle = cycleLength();
+  if (phases.empty() || !(cycle > 0.0) || !std::isfinite(t)) return SignalColor::Inactive;
+  double into = std::fmod(t - timeOffset, cycle);
+  if (into < 0.0) into += cycle;
+  for (const SignalPhase& p : phases) {
+    if (into < p.duration) return p.color;
+    into -= p.duration;
+  }
+  return phases.back().color;  // rounding at the very end of the cycle
+}
+
 struct LaneletMap::Data {
   std::string source;
   std::string format;
@@ -26,6 +56,7 @@ struct LaneletMap::Data {
   std::vector<Lanelet> lanelets;
   std::vector<Area> areas;
   std::vector<RegulatoryElement> regulatoryElements;
+  std::vector<Intersection> intersections;
   std::unordered_map<Id, std::size_t> lineIndex;
   std::unordered_map<Id, std::size_t> laneletIndex;
   std::unordered_map<Id, std::size_t> areaIndex;
@@ -48,6 +79,7 @@ const std::vector<Area>& LaneletMap::areas() const { return data_->areas; }
 const std::vector<RegulatoryElement>& LaneletMap::regulatoryElements() const {
   return data_->regulatoryElements;
 }
+const std::vector<Intersection>& LaneletMap::intersections() const { return data_->intersections; }
 
 namespace {
 template <typename T>
@@ -108,6 +140,9 @@ void MapBuilder::addLanelet(Lanelet lanelet) { map_.data_->lanelets.push_back(st
 void MapBuilder::addArea(Area area) { map_.data_->areas.push_back(std::move(area)); }
 void MapBuilder::addRegulatoryElement(RegulatoryElement element) {
   map_.data_->regulatoryElements.push_back(std::move(element));
+}
+void MapBuilder::addIntersection(Intersection intersection) {
+  map_.data_->intersections.push_back(std::move(intersection));
 }
 void MapBuilder::addSuccessor(Id from, Id to) { successors_.emplace_back(from, to); }
 void MapBuilder::addNeighbour(Id from, Side side, Id to, bool sameDirection,
@@ -263,25 +298,39 @@ LaneletMap MapBuilder::build(bool inferRelations) {
       d.directed[i].rightNeighbour = findNeighbour(i, false);
     }
   } else {
-    auto index = [&](Id id) -> long {
-      const auto it = d.directedIndex.find(id);
-      return it == d.directedIndex.end() ? -1 : it->second[0];
+    auto index = [&](LaneletRef ref) -> long {
+      const auto it = d.directedIndex.find(ref.id);
+      return it == d.directedIndex.end() ? -1 : it->second[ref.inverted ? 1 : 0];
     };
-    for (const auto& [from, to] : successors_) {
+    auto link = [&](LaneletRef from, LaneletRef to) {
       const long a = index(from);
       const long b = index(to);
-      if (a < 0 || b < 0) continue;  // the loader reports unknown references
+      if (a < 0 || b < 0) return;  // the loader reports unknown references
       auto& succ = d.directed[static_cast<std::size_t>(a)].successors;
-      if (std::find(succ.begin(), succ.end(), LaneletRef{to, false}) != succ.end()) continue;
-      succ.push_back({to, false});
-      d.directed[static_cast<std::size_t>(b)].predecessors.push_back({from, false});
+      if (std::find(succ.begin(), succ.end(), to) != succ.end()) return;
+      succ.push_back(to);
+      d.directed[static_cast<std::size_t>(b)].predecessors.push_back(from);
+    };
+    for (const auto& [from, to] : successors_) {
+      link({from, false}, {to, false});
+      // Two lanelets both drivable both ways: driven back, the successor leads into us.
+      link({to, true}, {from, true});
     }
     for (const ExplicitNeighbour& n : neighbours_) {
-      const long a = index(n.from);
-      if (a < 0 || index(n.to) < 0) continue;
+      const long a = index({n.from, false});
+      if (a < 0 || index({n.to, false}) < 0) continue;
       DirectedLanelet& self = d.directed[static_cast<std::size_t>(a)];
       (n.side == Side::Left ? self.leftNeighbour : self.rightNeighbour) =
           Neighbour{{n.to, false}, n.sameDirection, n.laneChangeAllowed};
+      // Our other direction sees the neighbour on its other side, in the other direction
+      // relative to it (or the neighbour's own other direction, which then runs with it). A
+      // lane change there needs the markings, which only the loader knows: not allowed.
+      const long back = index({n.from, true});
+      if (back < 0) continue;
+      DirectedLanelet& inverted = d.directed[static_cast<std::size_t>(back)];
+      const LaneletRef target{n.to, n.sameDirection && index({n.to, true}) >= 0};
+      const bool same = n.sameDirection == target.inverted;
+      (n.side == Side::Left ? inverted.rightNeighbour : inverted.leftNeighbour) = Neighbour{target, same, false};
     }
   }
   return std::move(map_);

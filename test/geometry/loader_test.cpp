@@ -7,11 +7,16 @@
 #include <cctype>
 #include <cmath>
 #include <fstream>
+#include <cstdio>
 #include <iterator>
+#include <numbers>
+#include <sstream>
 
+#include "arbiter/geometry/collision.hpp"
 #include "arbiter/geometry/commonroad.hpp"
 #include "arbiter/geometry/lanelet2.hpp"
 #include "arbiter/geometry/load.hpp"
+#include "arbiter/geometry/routing.hpp"
 #include "test_support.hpp"
 
 namespace arbiter::geometry {
@@ -252,6 +257,222 @@ TEST(geometry_CommonRoadDetails, SpeedLimitsFromSigns) {
   EXPECT_NEAR(s.map.laneletAt(43349).speedLimit, 15.6464, 1e-6);
 }
 
+TEST(geometry_CommonRoadDetails, SetBasedStatesTakeTheCentreAndKeepTheSet) {
+  // test/geometry/data/cr_set_based_2018b.xml, numbers from its header comment.
+  const Scenario s = loadCommonRoad(corpus("cr_set_based_2018b.xml"));
+  ASSERT_EQ(s.obstacles.size(), 2u);
+  const Obstacle& o = s.obstacles.front();
+  EXPECT_EQ(o.id, 10);
+  EXPECT_FALSE(o.initial.exact());
+  EXPECT_NEAR(o.initial.position.x, 30.0, 1e-12);
+  EXPECT_NEAR(o.initial.position.y, 1.75, 1e-12);
+  ASSERT_EQ(o.initial.positionSet.size(), 1u);
+  EXPECT_EQ(o.initial.positionSet.front().kind, Shape::Kind::Rectangle);
+  EXPECT_DOUBLE_EQ(o.initial.positionSet.front().length, 2.0);
+  ASSERT_TRUE(o.initial.orientationSet);
+  EXPECT_EQ(*o.initial.orientationSet, (Interval{-0.1, 0.1}));
+  EXPECT_NEAR(o.initial.orientation, 0.0, 1e-12);
+  ASSERT_TRUE(o.initial.velocitySet);
+  EXPECT_EQ(*o.initial.velocitySet, (Interval{18.0, 22.0}));
+  EXPECT_NEAR(o.initial.velocity, 20.0, 1e-12);
+  EXPECT_FALSE(o.initial.accelerationSet);
+  ASSERT_EQ(o.trajectory.size(), 3u);
+  EXPECT_EQ(o.trajectory[0].positionSet.front().kind, Shape::Kind::Circle);
+  EXPECT_NEAR(o.trajectory[0].position.x, 32.0, 1e-12);
+  EXPECT_TRUE(o.trajectory[0].orientationSet == std::nullopt);
+  EXPECT_EQ(o.trajectory[1].positionSet.front().kind, Shape::Kind::Polygon);
+  EXPECT_NEAR(o.trajectory[1].position.x, 33.0, 1e-12);  // the triangle's centroid
+  EXPECT_NEAR(o.trajectory[1].position.y, 2.0, 1e-12);
+  ASSERT_EQ(o.trajectory[2].positionSet.size(), 2u);  // two rectangles of equal area
+  EXPECT_NEAR(o.trajectory[2].position.x, 36.0, 1e-12);
+  EXPECT_TRUE(s.obstacles[1].initial.exact());
+  EXPECT_TRUE(s.planningProblems.front().initial.exact());
+
+  // A prediction has one box for all its states, so it grows to cover every state's set
+  // around the 4.5 x 1.8 m car. The initial rectangle (2 x 1 m) with +-0.1 rad needs
+  // 4.5 cos 0.1 + 1.8 sin 0.1 + 2 = 6.66 m; the triangle reaches 2 m ahead, behind and to the
+  // left of its centroid: 4.5 + 4 = 8.5 m long and 1.8 + 4 = 5.8 m wide.
+  const PredictedObject p = toPredictedObject(o, s.timeStep);
+  EXPECT_NEAR(p.prediction.front().pose.position.x, 30.0, 1e-12);
+  EXPECT_NEAR(p.length, 8.5, 1e-9);
+  EXPECT_NEAR(p.width, 5.8, 1e-9);
+  Obstacle initialOnly = o;
+  initialOnly.trajectory.clear();
+  const PredictedObject q = toPredictedObject(initialOnly, s.timeStep);
+  EXPECT_NEAR(q.length, 4.5 * std::cos(0.1) + 1.8 * std::sin(0.1) + 2.0, 1e-9);
+  EXPECT_NEAR(q.width, 4.5 * std::sin(0.1) + 1.8 * std::cos(0.1) + 1.0, 1e-9);
+  EXPECT_DOUBLE_EQ(toPredictedObject(s.obstacles[1], s.timeStep).length, 4.0);
+}
+
+TEST(geometry_CommonRoadDetails, RoadUsersMakeLaneletsOneWayOrBidirectional) {
+  // test/geometry/data/cr_users.xml: 1 -> 2 -> 3, with 2 and 3 two-way for cars.
+  const Scenario s = loadCommonRoad(corpus("cr_users.xml"));
+  const LaneletMap& map = s.map;
+  EXPECT_TRUE(map.laneletAt(1).oneWay);
+  EXPECT_FALSE(map.laneletAt(2).oneWay);
+  EXPECT_FALSE(map.laneletAt(3).oneWay);
+  EXPECT_TRUE(map.laneletAt(5).oneWay);
+  EXPECT_TRUE(map.laneletAt(5).vehicleAccess);
+  EXPECT_FALSE(map.laneletAt(4).vehicleAccess);  // bicycles only
+  EXPECT_EQ(map.directed({1, true}), nullptr);
+  ASSERT_NE(map.directed({2, true}), nullptr);
+  ASSERT_NE(map.directed({3, true}), nullptr);
+  // Driving back: 3 inverted leads into 2 inverted; 2 inverted leads nowhere (1 is one-way).
+  EXPECT_EQ(map.directedAt({3, true}).successors, (std::vector<LaneletRef>{LaneletRef{2, true}}));
+  EXPECT_TRUE(map.directedAt({2, true}).successors.empty());
+  EXPECT_EQ(map.directedAt({2, true}).predecessors, (std::vector<LaneletRef>{LaneletRef{3, true}}));
+  EXPECT_EQ(map.directedAt({2, false}).successors, (std::vector<LaneletRef>{LaneletRef{3, false}}));
+  // The inverted direction runs along the bounds backwards.
+  EXPECT_NEAR(map.directedAt({3, true}).centre.front().x, 150.0, 1e-9);
+  const RoutingGraph graph(map);
+  EXPECT_TRUE(graph.route({3, true}, {2, true}));
+  EXPECT_FALSE(graph.route({3, true}, {1, false}));
+  EXPECT_TRUE(graph.route({1, false}, {3, false}));
+}
+
+// --- Projection -------------------------------------------------------------------------------
+
+/// An OSM map of straight one-way lanelets 50 m long in a grid of `roads` east-west and as many
+/// north-south roads of `segments` lanelets each, centred on (lat0, lon0): the roads around
+/// lat 0, lon 0 cross the equator and the prime meridian. Node ids count up from 1.
+std::string gridMap(double lat0, double lon0, int roads, int segments) {
+  // Metres per degree at lat0 on WGS84: meridional and prime-vertical radii of curvature.
+  const double phi = lat0 * std::numbers::pi / 180.0;
+  const double a = 6378137.0;
+  const double e2 = 0.00669437999014;
+  const double w = 1.0 - e2 * std::sin(phi) * std::sin(phi);
+  const double perLat = a * (1.0 - e2) / std::pow(w, 1.5) * std::numbers::pi / 180.0;
+  const double perLon = a / std::sqrt(w) * std::cos(phi) * std::numbers::pi / 180.0;
+  std::string nodes;
+  std::string ways;
+  std::string relations;
+  Id next = 1;
+  auto node = [&](double x, double y) {
+    const Id id = next++;
+    char buffer[160];
+    std::snprintf(buffer, sizeof buffer, "  <node id='%lld' lat='%.9f' lon='%.9f'/>\n",
+                  static_cast<long long>(id), lat0 + y / perLat, lon0 + x / perLon);
+    nodes += buffer;
+    return id;
+  };
+  auto way = [&](const std::vector<Id>& ids, const char* subtype) {
+    const Id id = next++;
+    ways += "  <way id='" + std::to_string(id) + "'>";
+    for (Id n : ids) ways += "<nd ref='" + std::to_string(n) + "'/>";
+    ways += std::string("<tag k='type' v='line_thin'/><tag k='subtype' v='") + subtype + "'/></way>\n";
+    return id;
+  };
+  const double half = 0.5 * segments * 50.0;
+  for (const bool eastWest : {true, false}) {
+    for (int r = 0; r < roads; ++r) {
+      const double offset = (r - 0.5 * (roads - 1)) * 30.0;
+      std::vector<Id> left;
+      std::vector<Id> right;
+      for (int k = 0; k <= segments; ++k) {
+        const double along = -half + 50.0 * k;
+        left.push_back(eastWest ? node(along, offset + 3.5) : node(offset - 3.5, along));
+        right.push_back(eastWest ? node(along, offset) : node(offset, along));
+      }
+      for (int k = 0; k < segments; ++k) {
+        const Id l = way({left[k], left[k + 1]}, "solid");
+        const Id rr = way({right[k], right[k + 1]}, "solid");
+        relations += "  <relation id='" + std::to_string(next++) + "'><member type='way' ref='" + std::to_string(l) +
+                     "' role='left'/><member type='way' ref='" + std::to_string(rr) +
+                     "' role='right'/><tag k='type' v='lanelet'/><tag k='subtype' v='road'/>"
+                     "<tag k='location' v='urban'/></relation>\n";
+      }
+    }
+  }
+  return "<?xml version='1.0' encoding='UTF-8'?>\n<osm version='0.6'>\n" + nodes + ways + relations + "</osm>\n";
+}
+
+std::filesystem::path writeTemp(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(geometry_Projection, MapAroundLatZeroLonZeroLoadsAroundItsOwnOrigin) {
+  const auto path = writeTemp("arbiter_equator.osm", gridMap(0.0, 0.0, 20, 10));
+  // Projected around Karlsruhe's origin, as before, every node fails (zone 32 does not reach).
+  try {
+    (void)loadLanelet2(path, UtmProjector(kLanelet2ExampleOrigin));
+    FAIL() << "projected around Karlsruhe";
+  } catch (const MapLoadError& e) {
+    EXPECT_GT(e.issues().size(), 800u);
+  }
+  // By default the origin comes from the map: its south-west corner, rounded down to 0.1°.
+  const MapLoadResult r = loadLanelet2(path, LoadOptions{});
+  EXPECT_FALSE(hasErrors(r.issues));
+  EXPECT_EQ(r.map.lanelets().size(), 400u);
+  EXPECT_DOUBLE_EQ(r.projection->origin.lat, -0.1);
+  EXPECT_DOUBLE_EQ(r.projection->origin.lon, -0.1);
+  EXPECT_EQ(r.projection->kind, ProjectionKind::Utm);
+  EXPECT_EQ(r.projection->utmZone, 30);
+  // Every lanelet is 50 m long within UTM's scale error there (about 0.1 %), across the
+  // equator and the prime meridian alike, and consecutive lanelets connect.
+  for (const Lanelet& l : r.map.lanelets()) EXPECT_NEAR(l.centre.length(), 50.0, 0.075) << l.id;
+  std::size_t connected = 0;
+  for (const DirectedLanelet& d : r.map.directedLanelets()) connected += d.successors.size();
+  EXPECT_EQ(connected, 40u * 9u);
+  // --origin and a transverse Mercator around it: true lengths.
+  LoadOptions tm;
+  tm.origin = GeoPoint{0.0, 0.0};
+  tm.projection = ProjectionKind::TransverseMercator;
+  const MapLoadResult t = loadLanelet2(path, tm);
+  EXPECT_FALSE(hasErrors(t.issues));
+  EXPECT_EQ(t.projection->kind, ProjectionKind::TransverseMercator);
+  for (const Lanelet& l : t.map.lanelets()) EXPECT_NEAR(l.centre.length(), 50.0, 0.005) << l.id;
+  const BoundingBox box = t.map.bounds();
+  // Centred on the origin but for the grid's own offset: its north-south roads reach 3.5 m
+  // further west, its east-west roads 3.5 m further north.
+  EXPECT_NEAR(0.5 * (box.min.x + box.max.x), -1.75, 0.01);
+  EXPECT_NEAR(0.5 * (box.min.y + box.max.y), 1.75, 0.01);
+  std::filesystem::remove(path);
+}
+
+TEST(geometry_Projection, PolarMapFallsBackToTransverseMercator) {
+  const auto path = writeTemp("arbiter_polar.osm", gridMap(85.5, 20.0, 2, 4));
+  const MapLoadResult r = loadLanelet2(path, LoadOptions{});
+  EXPECT_FALSE(hasErrors(r.issues));
+  EXPECT_EQ(r.projection->kind, ProjectionKind::TransverseMercator);  // outside UTM's band
+  for (const Lanelet& l : r.map.lanelets()) EXPECT_NEAR(l.centre.length(), 50.0, 0.05) << l.id;
+  LoadOptions utm;
+  utm.projection = ProjectionKind::Utm;
+  EXPECT_THROW((void)loadLanelet2(path, utm), MapLoadError);
+  std::filesystem::remove(path);
+}
+
+TEST(geometry_Projection, ExampleMapKeepsLanelet2sCoordinates) {
+  const auto path = sharedData("lanelet2/mapping_example.osm");
+  ARBITER_REQUIRE_DATA(path);
+  const MapLoadResult automatic = loadLanelet2(path, LoadOptions{});
+  EXPECT_DOUBLE_EQ(automatic.projection->origin.lat, 49.0);
+  EXPECT_DOUBLE_EQ(automatic.projection->origin.lon, 8.4);
+  EXPECT_EQ(automatic.projection->kind, ProjectionKind::Utm);
+  EXPECT_EQ(automatic.projection->utmZone, 32);
+  EXPECT_TRUE(automatic.projection->north);
+  const LaneletMap lanelet2 = loadLanelet2(path, UtmProjector(kLanelet2ExampleOrigin)).map;
+  ASSERT_EQ(automatic.map.points().size(), lanelet2.points().size());
+  for (std::size_t i = 0; i < lanelet2.points().size(); ++i) {
+    EXPECT_EQ(automatic.map.points()[i].position, lanelet2.points()[i].position);
+  }
+}
+
+TEST(geometry_Projection, LocalProjectorRoundTripsAndKeepsScale) {
+  const LocalProjector p({48.7, 11.4});
+  EXPECT_NEAR(p.forward({48.7, 11.4}).x, 0.0, 1e-9);
+  EXPECT_NEAR(p.forward({48.7, 11.4}).y, 0.0, 1e-9);
+  for (const GeoPoint g : {GeoPoint{48.9, 11.1}, GeoPoint{48.1, 12.3}, GeoPoint{49.5, 10.0}}) {
+    const GeoPoint back = p.reverse(p.forward(g));
+    EXPECT_NEAR(back.lat, g.lat, 1e-9);
+    EXPECT_NEAR(back.lon, g.lon, 1e-9);
+  }
+  // One second of latitude along the origin's meridian is 30.9 m there (scale 1 on it).
+  EXPECT_NEAR(p.forward({48.7 + 1.0 / 3600.0, 11.4}).y, 30.89, 0.01);
+  EXPECT_THROW(LocalProjector({91.0, 0.0}), std::invalid_argument);
+}
+
 // --- Broken files -----------------------------------------------------------------------------
 
 struct BrokenCase {
@@ -306,6 +527,9 @@ INSTANTIATE_TEST_SUITE_P(
         BrokenCase{"cr_bad_version.xml", "commonRoad", std::nullopt, "2017a"},
         BrokenCase{"cr_bad_number.xml", "lanelet", 1, "invalid coordinates"},
         BrokenCase{"cr_obstacle_and_goal.xml", "dynamicObstacle", 7, "has no <shape>"},
+        BrokenCase{"cr_bad_cycle.xml", "trafficLight", 5, "color 'blue'"},
+        BrokenCase{"cr_stop_line_unknown_light.xml", "lanelet", 1, "stopLine refers to unknown traffic light 6"},
+        BrokenCase{"cr_intersection_unknown_lanelet.xml", "intersection", 7, "successorsStraight refers to unknown lanelet 8"},
         BrokenCase{"no_such_file.osm", "", std::nullopt, "cannot open"}),
     fileTestName<BrokenCase>);
 
@@ -373,6 +597,38 @@ TEST(geometry_BrokenFileDetails, DamagedExampleMapsAlwaysFailLoudly) {
           << e.what();
     }
   }
+}
+
+TEST(geometry_BrokenFileDetails, FloodsCollapseToTheFirstTwentyOfEachKind) {
+  const auto path = writeTemp("arbiter_flood.osm", gridMap(0.0, 0.0, 20, 10));
+  try {
+    (void)loadLanelet2(path, UtmProjector(kLanelet2ExampleOrigin));
+    FAIL();
+  } catch (const MapLoadError& e) {
+    const IssueSummary summary = summarizeIssues(e.issues(), 20);
+    // 880 nodes cannot be projected, 800 ways miss them, 400 lanelets miss their bounds (left
+    // and right are two kinds).
+    ASSERT_EQ(summary.kinds.size(), 4u);
+    EXPECT_EQ(summary.kinds[0].count, 880u);
+    EXPECT_EQ(summary.kinds[0].element, "node");
+    EXPECT_EQ(summary.kinds[1].count, 800u);
+    EXPECT_EQ(summary.kinds[2].count, 400u);
+    EXPECT_EQ(summary.kinds[3].count, 400u);
+    std::size_t shown = 0;
+    for (const auto& kind : summary.kinds) {
+      EXPECT_EQ(kind.shown.size(), 20u);
+      shown += kind.shown.size();
+      for (const LoadIssue& issue : kind.shown) EXPECT_EQ(issueKind(issue), kind.kind);
+    }
+    EXPECT_EQ(shown, 80u);
+    EXPECT_EQ(summary.kinds[0].shown.front().id, e.issues().front().id);  // file order kept
+    std::ostringstream text;
+    writeIssues(text, e.issues(), 20);
+    const std::string out = text.str();
+    EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 84);  // 80 issues and 4 summary lines
+    EXPECT_NE(out.find("... and 860 more errors like: node #: cannot be projected"), std::string::npos) << out;
+  }
+  std::filesystem::remove(path);
 }
 
 TEST(geometry_BrokenFileDetails, SyntaxErrorsNameTheLine) {

@@ -2,8 +2,10 @@
 //   arbiter map info FILE                 JSON counts, bounding box
 //   arbiter map route FILE --from X,Y[,YAW] --to X,Y
 //   arbiter map svg FILE -o OUT.svg [--from X,Y[,YAW] --to X,Y] [--corridors] [--width PX]
-// Lanelet2 files are projected with a UTM projector (--origin LAT,LON, default 49,8.4 as in
-// Lanelet2's examples). A bad file or argument exits 2 with the loader's message.
+// Lanelet2 files are projected around an origin taken from the map itself (or --origin
+// LAT,LON), in the origin's UTM zone where that fits the map, else with a transverse Mercator
+// around the origin (--projection utm|tm forces one). A bad file or argument exits 2 with the
+// loader's message.
 
 #if defined(ARBITER_HAVE_GEOMETRY)
 
@@ -24,7 +26,14 @@
 #include "arbiter/geometry/locator.hpp"
 #include "arbiter/geometry/routing.hpp"
 #include "arbiter/geometry/svg.hpp"
+#include "arbiter/geometry/traffic_rules.hpp"
 #include "arbiter/tools/subcommand.hpp"
+
+#if defined(ARBITER_HAVE_SIMULATION)
+namespace arbiter::tools {
+int runMapGenerate(Args args);  // map_generate.cpp
+}
+#endif
 
 namespace {
 
@@ -34,17 +43,27 @@ using arbiter::tools::kExitCheckFailed;
 using arbiter::tools::kExitOk;
 
 constexpr const char* kUsage =
-    "usage: arbiter map info FILE [--origin LAT,LON]\n"
-    "       arbiter map route FILE [--from X,Y[,YAW] --to X,Y] [--origin LAT,LON]\n"
-    "       arbiter map svg FILE -o OUT.svg [--from X,Y[,YAW] --to X,Y] [--corridors]\n"
-    "                       [--whole-map] [--width PIXELS] [--origin LAT,LON]\n\n"
+    "usage: arbiter map info FILE\n"
+    "       arbiter map rules FILE [--lanelet ID]\n"
+    "       arbiter map route FILE [--from X,Y[,YAW] --to X,Y]\n"
+    "       arbiter map svg FILE -o OUT.svg [--from X,Y[,YAW] --to X,Y] [--corridors] [--rules]\n"
+    "                       [--view MINX,MINY,MAXX,MAXY] [--whole-map] [--width PIXELS]\n"
+    "       arbiter map generate --out FILE     (the embedded town as a Lanelet2 file)\n"
+    "every command but generate also takes [--origin LAT,LON] [--projection auto|utm|tm] [--lenient]\n\n"
     "FILE is a Lanelet2 OSM map or a CommonRoad 2018b/2020a scenario. Coordinates are metres in\n"
-    "the map frame (Lanelet2: UTM around --origin, default 49,8.4); YAW in radians.\n"
-    "info prints counts as JSON; route prints the shortest route (lanelet ids, length, lane\n"
-    "changes) as JSON (for a CommonRoad scenario without --from/--to: from the first planning\n"
-    "problem's initial state to its goal); svg draws lanelets, areas, and the route with its corridors (follow-lane,\n"
-    "and lane-change ones where allowed) when --from/--to are given; the drawing then shows the\n"
-    "route's surroundings unless --whole-map.\n";
+    "the map frame; YAW in radians. Lanelet2 files are projected around --origin, by default the\n"
+    "south-west corner of the map's nodes rounded down to 0.1 degrees (49,8.4 for Lanelet2's\n"
+    "example map), in that origin's UTM zone where the map fits it (auto, utm), else (or with tm)\n"
+    "with a transverse Mercator around the origin.\n"
+    "info prints counts as JSON; rules prints the traffic rules (lights, intersections, and per\n"
+    "directed lanelet its stop lines, conflicts with priority and crosswalks) as JSON; route\n"
+    "prints the shortest route (lanelet ids, length, lane changes) as JSON (for a CommonRoad\n"
+    "scenario without --from/--to: from the first planning problem's initial state to its goal);\n"
+    "svg draws lanelets, areas, and the route with its corridors (follow-lane, and lane-change\n"
+    "ones where allowed) when --from/--to are given; the drawing then shows the route's\n"
+    "surroundings unless --whole-map; --rules adds conflicts, stop lines, crosswalks and lights;\n"
+    "--view draws only that box. A file with errors is refused (exit 2) unless --lenient: then\n"
+    "what can be used is loaded and every element left out is named in a warning.\n";
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -71,11 +90,16 @@ struct Options {
   std::string command;
   std::string file;
   std::optional<std::string> output;
-  geo::GeoPoint origin = geo::kLanelet2ExampleOrigin;
+  std::optional<geo::GeoPoint> origin;
+  geo::ProjectionKind projection = geo::ProjectionKind::Auto;
   std::optional<geo::Point2> from;
   std::optional<double> yaw;
   std::optional<geo::Point2> to;
+  std::optional<geo::Id> lanelet;
   bool corridors = false;
+  bool lenient = false;
+  bool drawRules = false;
+  std::optional<geo::BoundingBox> view;
   bool wholeMap = false;
   double width = 2000.0;
 };
@@ -91,8 +115,16 @@ Options parse(arbiter::tools::Args args) {
     };
     if (a == "--origin") {
       const auto v = numbers(value(), a);
-      if (v.size() != 2) throw UsageError("--origin needs LAT,LON");
-      o.origin = {v[0], v[1]};
+      if (v.size() != 2 || std::abs(v[0]) > 90.0 || std::abs(v[1]) > 180.0) {
+        throw UsageError("--origin needs LAT,LON in degrees");
+      }
+      o.origin = geo::GeoPoint{v[0], v[1]};
+    } else if (a == "--projection") {
+      const std::string_view v = value();
+      if (v == "auto") o.projection = geo::ProjectionKind::Auto;
+      else if (v == "utm") o.projection = geo::ProjectionKind::Utm;
+      else if (v == "tm") o.projection = geo::ProjectionKind::TransverseMercator;
+      else throw UsageError("--projection needs auto, utm or tm");
     } else if (a == "--from") {
       const auto v = numbers(value(), a);
       if (v.size() != 2 && v.size() != 3) throw UsageError("--from needs X,Y or X,Y,YAW");
@@ -108,8 +140,22 @@ Options parse(arbiter::tools::Args args) {
       const auto v = numbers(value(), a);
       if (v.size() != 1 || v[0] < 100.0 || v[0] > 20000.0) throw UsageError("--width needs 100..20000 pixels");
       o.width = v[0];
+    } else if (a == "--lanelet") {
+      const std::string_view v = value();
+      geo::Id id = 0;
+      const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), id);
+      if (ec != std::errc{} || end != v.data() + v.size()) throw UsageError("--lanelet needs a lanelet id");
+      o.lanelet = id;
     } else if (a == "--corridors") {
       o.corridors = true;
+    } else if (a == "--lenient") {
+      o.lenient = true;
+    } else if (a == "--rules") {
+      o.drawRules = true;
+    } else if (a == "--view") {
+      const auto v = numbers(value(), a);
+      if (v.size() != 4 || v[0] >= v[2] || v[1] >= v[3]) throw UsageError("--view needs MINX,MINY,MAXX,MAXY");
+      o.view = geo::BoundingBox{{v[0], v[1]}, {v[2], v[3]}};
     } else if (a == "--whole-map") {
       o.wholeMap = true;
     } else if (!a.empty() && a.front() == '-') {
@@ -121,7 +167,7 @@ Options parse(arbiter::tools::Args args) {
   if (positional.size() != 2) throw UsageError("expected a command (info, route, svg) and a FILE");
   o.command = positional[0];
   o.file = positional[1];
-  if (o.command != "info" && o.command != "route" && o.command != "svg") {
+  if (o.command != "info" && o.command != "route" && o.command != "svg" && o.command != "rules") {
     throw UsageError("unknown map command '" + o.command + "'");
   }
 
@@ -155,7 +201,128 @@ nlohmann::ordered_json info(const geo::LoadedMap& loaded) {
   auto round = [](double v) { return std::round(v * 100.0) / 100.0; };
   j["bounding_box_m"] = {{"min_x", round(s.bounds.min.x)}, {"min_y", round(s.bounds.min.y)},
                          {"max_x", round(s.bounds.max.x)}, {"max_y", round(s.bounds.max.y)}};
+  if (loaded.projection) {
+    const geo::ProjectionInfo& p = *loaded.projection;
+    j["projection"] = {{"kind", p.kind == geo::ProjectionKind::Utm ? "utm" : "transverse_mercator"},
+                       {"origin", {p.origin.lat, p.origin.lon}}};
+    if (p.kind == geo::ProjectionKind::Utm) j["projection"]["zone"] = std::to_string(p.utmZone) + (p.north ? "N" : "S");
+  }
   j["warnings"] = loaded.issues.size();
+  return j;
+}
+
+nlohmann::ordered_json refJson(const geo::LaneletRef& r) {
+  if (!r.inverted) return r.id;
+  return {{"id", r.id}, {"inverted", true}};
+}
+
+nlohmann::ordered_json priorityJson(const geo::Priority& p) {
+  nlohmann::ordered_json j{{"who", geo::toString(p.who)}, {"basis", geo::toString(p.basis)}};
+  if (p.source) j["source"] = *p.source;
+  return j;
+}
+
+double round2(double v) { return std::round(v * 100.0) / 100.0; }
+
+nlohmann::ordered_json laneletRulesJson(const geo::LaneletRules& r) {
+  nlohmann::ordered_json j;
+  j["lanelet"] = refJson(r.lanelet);
+  j["speed_limit_kmh"] = round2(r.speedLimit * 3.6);
+  if (r.intersection) j["intersection"] = *r.intersection;
+  if (r.approaches) j["approaches"] = *r.approaches;
+  if (r.turn != geo::Turn::Unknown) j["turn"] = geo::toString(r.turn);
+  if (!r.trafficLights.empty()) j["traffic_lights"] = r.trafficLights;
+  if (!r.stopLines.empty()) {
+    auto& stops = j["stop_lines"] = nlohmann::ordered_json::array();
+    for (const auto& s : r.stopLines) {
+      nlohmann::ordered_json x{{"s", round2(s.s)}, {"reason", geo::toString(s.reason)}, {"source", s.source}};
+      if (s.trafficLight) x["traffic_light"] = *s.trafficLight;
+      if (s.atLaneletEnd) x["at_lanelet_end"] = true;
+      if (s.fallback) x["fallback"] = true;
+      stops.push_back(x);
+    }
+  }
+  if (!r.conflicts.empty()) {
+    auto& conflicts = j["conflicts"] = nlohmann::ordered_json::array();
+    for (const auto& c : r.conflicts) {
+      nlohmann::ordered_json x{{"other", refJson(c.other)},
+                               {"kind", c.kind == geo::Conflict::Kind::Merging ? "merging" : "crossing"},
+                               {"ours", {round2(c.ours.min), round2(c.ours.max)}},
+                               {"theirs", {round2(c.theirs.min), round2(c.theirs.max)}},
+                               {"priority", priorityJson(c.priority)}};
+      if (c.priority.who == geo::RightOfWay::BySignal) {
+        x["both_green"] = priorityJson(c.bothGreen);
+        x["lights_off"] = priorityJson(c.lightsOff);
+      }
+      if (!c.ourLights.empty()) x["our_lights"] = c.ourLights;
+      if (!c.theirLights.empty()) x["their_lights"] = c.theirLights;
+      conflicts.push_back(x);
+    }
+  }
+  if (!r.crosswalks.empty()) {
+    auto& crosswalks = j["crosswalks"] = nlohmann::ordered_json::array();
+    for (const auto& c : r.crosswalks) {
+      crosswalks.push_back({{"crosswalk", c.crosswalk}, {"s", {round2(c.s.min), round2(c.s.max)}}});
+    }
+  }
+  return j;
+}
+
+nlohmann::ordered_json rulesJson(const geo::LoadedMap& loaded, const geo::TrafficRuleIndex& index,
+                                 std::optional<geo::Id> only) {
+  const geo::LaneletMap& map = loaded.map();
+  nlohmann::ordered_json j;
+  j["file"] = map.source();
+  if (!only) {
+    auto& lights = j["traffic_lights"] = nlohmann::ordered_json::array();
+    for (const auto& l : index.trafficLights()) {
+      nlohmann::ordered_json x{{"id", l.id}, {"active", l.active}};
+      if (l.position) x["position"] = {round2(l.position->x), round2(l.position->y)};
+      if (!l.direction.empty()) x["direction"] = l.direction;
+      if (l.program) {
+        auto& phases = x["program"]["phases"] = nlohmann::ordered_json::array();
+        for (const auto& p : l.program->phases) phases.push_back({{"color", geo::toString(p.color)}, {"duration_s", round2(p.duration)}});
+        x["program"]["time_offset_s"] = round2(l.program->timeOffset);
+      }
+      auto& controls = x["controls"] = nlohmann::ordered_json::array();
+      for (const auto& r : l.controls) controls.push_back(refJson(r));
+      auto& conflicting = x["conflicting"] = nlohmann::ordered_json::array();
+      for (const auto& c : l.conflicting) conflicting.push_back({{"light", c.light}, {"permissive", c.permissive}});
+      lights.push_back(x);
+    }
+    auto& intersections = j["intersections"] = nlohmann::ordered_json::array();
+    for (const auto& x : index.intersections()) {
+      nlohmann::ordered_json y{{"id", x.id}, {"declared", x.declared}};
+      auto& inside = y["lanelets"] = nlohmann::ordered_json::array();
+      for (const auto& r : x.lanelets) inside.push_back(refJson(r));
+      auto& incoming = y["incoming"] = nlohmann::ordered_json::array();
+      for (const auto& r : x.incoming) incoming.push_back(refJson(r));
+      y["traffic_lights"] = x.trafficLights;
+      y["crosswalks"] = x.crosswalks;
+      intersections.push_back(y);
+    }
+  }
+  auto& lanelets = j["lanelets"] = nlohmann::ordered_json::array();
+  for (const auto& r : index.lanelets()) {
+    if (only && r.lanelet.id != *only) continue;
+    const bool plain = r.stopLines.empty() && r.conflicts.empty() && r.crosswalks.empty() &&
+                       r.trafficLights.empty() && !r.intersection && !r.approaches;
+    if (plain && !only) continue;  // the speed limit alone is in every lanelet of `map info`
+    nlohmann::ordered_json x = laneletRulesJson(r);
+    if (only) {
+      // Asked for one lanelet: its neighbourhood too, to read the rules against.
+      const geo::DirectedLanelet& d = map.directedAt(r.lanelet);
+      for (const auto& [key, list] : {std::pair{"predecessors", &d.predecessors}, std::pair{"successors", &d.successors}}) {
+        auto& refs = x[key] = nlohmann::ordered_json::array();
+        for (const auto& ref : *list) refs.push_back(refJson(ref));
+      }
+    }
+    lanelets.push_back(x);
+  }
+  // The loader's warnings and the rules that could not be read as written.
+  auto& issues = j["issues"] = nlohmann::ordered_json::array();
+  for (const auto& i : loaded.issues) issues.push_back(i.describe());
+  for (const auto& i : index.issues()) issues.push_back(i.describe());
   return j;
 }
 
@@ -187,6 +354,9 @@ nlohmann::ordered_json routeJson(const geo::Route& route) {
 }
 
 int runMap(arbiter::tools::Args args) {
+#if defined(ARBITER_HAVE_SIMULATION)
+  if (!args.empty() && args[0] == "generate") return arbiter::tools::runMapGenerate(args.subspan(1));
+#endif
   for (const auto a : args) {
     if (a == "--help" || a == "-h") {
       std::cout << kUsage;
@@ -202,22 +372,45 @@ int runMap(arbiter::tools::Args args) {
   }
   std::optional<geo::LoadedMap> loaded;
   try {
-    const geo::UtmProjector projector(o.origin);
-    loaded = geo::loadMap(o.file, projector);
+    geo::LoadOptions options;
+    options.origin = o.origin;
+    options.projection = o.projection;
+    options.strict = !o.lenient;
+    loaded = geo::loadMap(o.file, options);
   } catch (const geo::MapLoadError& e) {
     std::cerr << "arbiter map: " << e.what() << '\n';
-    if (e.issues().size() > 1) {
-      for (const auto& issue : e.issues()) std::cerr << "  " << issue.describe() << '\n';
-    }
+    if (e.issues().size() > 1) geo::writeIssues(std::cerr, e.issues(), 20);
     return kExitBadInput;
   } catch (const std::invalid_argument& e) {
     std::cerr << "arbiter map: " << e.what() << '\n';
     return kExitBadInput;
   }
   const geo::LaneletMap& map = loaded->map();
+  std::size_t leftOut = 0;
+  if (o.lenient) {
+    // What could not be used is named, never dropped silently.
+    for (const auto& issue : loaded->issues) leftOut += issue.severity == geo::LoadIssue::Severity::Error ? 1 : 0;
+    loaded->issues = geo::asLeftOutWarnings(std::move(loaded->issues));
+  }
+  if (!loaded->issues.empty()) {
+    std::cerr << "arbiter map: " << o.file << ": " << loaded->issues.size() << " warning(s)"
+              << (leftOut > 0 ? ", " + std::to_string(leftOut) + " element(s) left out" : "") << '\n';
+    geo::writeIssues(std::cerr, loaded->issues, 20);
+  }
 
   if (o.command == "info") {
-    std::cout << info(*loaded).dump(2) << '\n';
+    nlohmann::ordered_json j = info(*loaded);
+    if (o.lenient) j["left_out"] = leftOut;
+    std::cout << j.dump(2) << '\n';
+    return kExitOk;
+  }
+  if (o.command == "rules") {
+    const geo::TrafficRuleIndex index(map);
+    if (o.lanelet && map.lanelet(*o.lanelet) == nullptr) {
+      std::cerr << "arbiter map: " << o.file << ": no lanelet " << *o.lanelet << '\n';
+      return kExitBadInput;
+    }
+    std::cout << rulesJson(*loaded, index, o.lanelet).dump(2) << '\n';
     return kExitOk;
   }
 
@@ -311,6 +504,12 @@ int runMap(arbiter::tools::Args args) {
     }
   }
   for (const auto& c : corridors) svg.corridors.push_back(&c);
+  std::optional<geo::TrafficRuleIndex> rules;
+  if (o.drawRules) {
+    rules.emplace(map);
+    svg.rules = &*rules;
+  }
+  if (o.view) svg.viewport = o.view;
   if (loaded->scenario) {
     for (const auto& obstacle : loaded->scenario->obstacles) {
       const geo::PredictedObject p = geo::toPredictedObject(obstacle, loaded->scenario->timeStep);
