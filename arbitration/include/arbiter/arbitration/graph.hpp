@@ -62,16 +62,6 @@ struct GraphOptions {
   bool trace = true;
 };
 
-/// "<why>: " for each Selection, the start of an arbitrator's reason in the trace.
-inline constexpr auto kChoiceReasonPrefix = [] {
-  std::array<Reason, std::size(kSelectionText)> prefixes{};
-  for (std::size_t k = 0; k < prefixes.size(); ++k) {
-    prefixes[k].assign(kSelectionText[k]);
-    prefixes[k].append(": ");
-  }
-  return prefixes;
-}();
-
 /// splitmix64 (Steele, Lea, Flood 2014): the random arbitrators' generator (R1). Specified
 /// bit for bit in docs/semantics.md so that every back-end draws the same numbers.
 constexpr std::uint64_t splitmix64(std::uint64_t& state) noexcept {
@@ -107,7 +97,6 @@ class Graph {
     for (const auto& info : structure_) deepest = std::max<std::size_t>(deepest, static_cast<std::size_t>(info.depth) + 1);
     candidates_.resize(childIndex_.size());
     path_.assign(deepest, -1);
-    recorded_.assign(n, 0);
     dirty_.assign(n, -1);
     initialiseState();
   }
@@ -127,24 +116,19 @@ class Graph {
       // Only the records the last traced tick wrote need clearing; the others are clear. Then
       // the nodes in control are noted first.
       NodeRecord* records = trace_.nodes.data();
-      for (std::size_t k = 0; k < dirtyCount_; ++k) {
-        const auto i = static_cast<std::size_t>(dirty_[k]);
-        records[i].clear(false);
-        recorded_[i] = 0;
-      }
+      for (std::size_t k = 0; k < dirtyCount_; ++k) records[static_cast<std::size_t>(dirty_[k])].clear(false);
       for (std::size_t d = 0; d < pathLength_; ++d) {
         const auto i = path_[d];
-        records[static_cast<std::size_t>(i)].activeBefore = true;
-        recorded_[static_cast<std::size_t>(i)] = 1;
+        auto& r = records[static_cast<std::size_t>(i)];
+        r.activeBefore = true;
+        r.activeAfter = true;  // until commit() finds that it loses control
+        slot(i).tracedAt = epoch_;
         dirty_[d] = i;
       }
       dirtyCount_ = pathLength_;
     }
 
-    const bool applicableRoot = applicable(0);
-    const bool decided = applicableRoot && evaluate(0);
-    if (!applicableRoot) fail(0, Outcome::NoDecision, "the root is not applicable");
-    commit(decided);
+    const bool decided = tracing_ ? decide<true>() : decide<false>();
 
     env_ = nullptr;
     trace_.decided = decided;
@@ -171,7 +155,7 @@ class Graph {
     now_ = now;
     const bool wasTracing = std::exchange(tracing_, false);  // the last tick's trace stays as it was
     newEpoch();
-    commit(false);
+    commit<false>(false);
     initialiseState();
     tracing_ = wasTracing;
     env_ = nullptr;
@@ -268,6 +252,7 @@ class Graph {
     std::uint32_t invocationAt = 0;  // epoch in which `invocation` was computed
     std::uint32_t commitmentAt = 0;  // epoch in which `commitment` was computed
     std::uint32_t evaluatedAt = 0;   // epoch in which the evaluation ran; `accepted` belongs to it
+    std::uint32_t tracedAt = 0;      // epoch in which the trace record was noted as written (dirty_)
     bool invocation = false;
     bool commitment = false;
     bool accepted = false;
@@ -279,6 +264,7 @@ class Graph {
     std::int32_t leaf = -1;           // node index of the behavior whose command this node yields (accepted nodes)
 
     std::int32_t activeChild = -1;  // option index
+    std::int32_t choiceReasons = 0;  // into choiceReasons_: the trace reasons of the parent selecting this node
     Time activeSince{0.0};
     std::uint64_t rng = 0;
 
@@ -335,6 +321,18 @@ class Graph {
     }
     names_.resize(n);
     for (std::size_t i = 0; i < n; ++i) names_[i].assign(slots_[i].node->name());
+    // "<why>: <option>" for every selection the parent's scheme can make (traceChoice).
+    choiceReasons_.clear();
+    for (std::size_t i = 1; i < n; ++i) {
+      const auto parentKind = structure_[static_cast<std::size_t>(structure_[i].parent)].kind;
+      slots_[i].choiceReasons = static_cast<std::int32_t>(choiceReasons_.size());
+      for (const Selection why : choicesOf(parentKind)) {
+        if (why == Selection::None) continue;
+        Reason& reason = choiceReasons_.emplace_back(toString(why));
+        reason.append(": ");
+        reason.append(names_[i].view());
+      }
+    }
   }
 
   void initialiseState() {
@@ -363,9 +361,46 @@ class Graph {
   // explicitly, so a value of 2^32 ticks ago can never pass for a current one.
   void newEpoch() noexcept {
     if (++epoch_ == 0) {
-      for (auto& sl : slots_) sl.invocationAt = sl.commitmentAt = sl.evaluatedAt = 0;
+      for (auto& sl : slots_) sl.invocationAt = sl.commitmentAt = sl.evaluatedAt = sl.tracedAt = 0;
       epoch_ = 1;
     }
+  }
+
+  // The selections each scheme makes (its Selection values, in order), and where a selection's
+  // reason sits among an option's choiceReasons_.
+  static constexpr std::array<Selection, 3> choicesOf(NodeKind scheme) noexcept {
+    switch (scheme) {
+      case NodeKind::Priority: return {Selection::Held, Selection::FirstApplicable, Selection::None};
+      case NodeKind::Cost: return {Selection::Held, Selection::Dwell, Selection::LowestCost};
+      case NodeKind::Random: return {Selection::Held, Selection::RandomDraw, Selection::None};
+      case NodeKind::Sequence: return {Selection::SequenceEnter, Selection::SequenceContinue, Selection::SequenceAdvance};
+      case NodeKind::Behavior: break;
+    }
+    return {Selection::None, Selection::None, Selection::None};
+  }
+  static std::int32_t choiceOffset(NodeKind scheme, Selection why) noexcept {
+    static constexpr auto table = [] {
+      std::array<std::array<std::int8_t, std::size(kSelectionText)>, 5> offsets{};  // 0 where unreachable
+      for (std::size_t kind = 0; kind < offsets.size(); ++kind) {
+        const auto choices = choicesOf(static_cast<NodeKind>(kind));
+        for (std::size_t k = 0; k < choices.size(); ++k) {
+          offsets[kind][static_cast<std::size_t>(choices[k])] = static_cast<std::int8_t>(k);
+        }
+      }
+      return offsets;
+    }();
+    return table[static_cast<std::size_t>(scheme)][static_cast<std::size_t>(why)];
+  }
+
+  // D1: the root as an option of a virtual parent, then G2 and L1-L2. Instantiated once with the
+  // trace and once without, so that a tick without trace carries none of its bookkeeping.
+  template <bool Traced>
+  bool decide() {
+    const bool applicableRoot = applicable<Traced>(0);
+    const bool decided = applicableRoot && evaluate<Traced>(0);
+    if (!applicableRoot) fail<Traced>(0, Outcome::NoDecision, "the root is not applicable");
+    commit<Traced>(decided);
+    return decided;
   }
 
   // ----- helpers --------------------------------------------------------------------------
@@ -377,43 +412,50 @@ class Graph {
   const Slot& slot(std::int32_t i) const noexcept { return slots_[static_cast<std::size_t>(i)]; }
   // The trace record of node i, or null with the trace off. The first write in a tick notes
   // the record, so that the next traced tick clears exactly the records written.
+  template <bool Traced>
   NodeRecord* record(std::int32_t i) noexcept {
-    if (!tracing_) return nullptr;
-    const auto n = static_cast<std::size_t>(i);
-    if (!recorded_[n]) {
-      recorded_[n] = 1;
-      dirty_[dirtyCount_++] = i;
+    if constexpr (!Traced) {
+      return nullptr;
+    } else {
+      auto& sl = slot(i);
+      if (sl.tracedAt != epoch_) {
+        sl.tracedAt = epoch_;
+        dirty_[dirtyCount_++] = i;
+      }
+      return &trace_.nodes[static_cast<std::size_t>(i)];
     }
-    return &trace_.nodes[n];
   }
 
+  template <bool Traced>
   void violate(std::int32_t i, ContractViolation v) noexcept {
-    if (auto* r = record(i)) r->violations = r->violations | v;
+    if (auto* r = record<Traced>(i)) r->violations = r->violations | v;
   }
 
   // Records an exception from a call into node i (C4 monitor).
+  template <bool Traced>
   void caught(std::int32_t i, std::string_view what) noexcept {
-    if (auto* r = record(i)) r->exception.assign(what);
-    if (slot(i).contracts.noThrow) violate(i, ContractViolation::Threw);
+    if (auto* r = record<Traced>(i)) r->exception.assign(what);
+    if (slot(i).contracts.noThrow) violate<Traced>(i, ContractViolation::Threw);
   }
 
   // Runs fn, turning any exception into a recorded failure; returns whether fn completed.
-  template <typename Fn>
+  template <bool Traced, typename Fn>
   bool guarded(std::int32_t i, Fn&& fn) noexcept {
     try {
       fn();
       return true;
     } catch (const std::exception& e) {
-      caught(i, e.what());
+      caught<Traced>(i, e.what());
     } catch (...) {
-      caught(i, "unknown exception (not derived from std::exception)");
+      caught<Traced>(i, "unknown exception (not derived from std::exception)");
     }
     return false;
   }
 
+  template <bool Traced>
   bool fail(std::int32_t i, Outcome outcome, std::string_view reason) noexcept {
     slot(i).selectedChild = -1;
-    if (auto* r = record(i)) {
+    if (auto* r = record<Traced>(i)) {
       r->outcome = outcome;
       r->reason.assign(reason);
     }
@@ -426,113 +468,126 @@ class Graph {
 
   // Each condition is remembered for the rest of the tick (S1). Behaviors and arbitrators take
   // separate paths so that the frequent memo hit stays small enough to inline.
+  template <bool Traced>
   ARBITER_HOT_INLINE bool invocation(std::int32_t i) {
     const Slot& sl = slot(i);
     if (sl.invocationAt == epoch_) return sl.invocation;
-    return sl.behavior ? behaviorInvocation(i) : arbitratorInvocation(i);
+    return sl.behavior ? behaviorInvocation<Traced>(i) : arbitratorInvocation<Traced>(i);
   }
 
+  template <bool Traced>
   ARBITER_OUT_OF_LINE bool behaviorInvocation(std::int32_t i) {
     const Slot& sl = slot(i);
     bool value = false;
-    const bool completed = guarded(i, [&] { value = sl.behavior->invocation(*env_, now_); });
+    const bool completed = guarded<Traced>(i, [&] { value = sl.behavior->invocation(*env_, now_); });
     if (!completed) value = false;
-    if (sl.contracts.alwaysInvocable && !value) violate(i, ContractViolation::NotInvocable);
-    return rememberInvocation(i, value);
+    if (sl.contracts.alwaysInvocable && !value) violate<Traced>(i, ContractViolation::NotInvocable);
+    return rememberInvocation<Traced>(i, value);
   }
 
+  template <bool Traced>
   ARBITER_OUT_OF_LINE bool arbitratorInvocation(std::int32_t i) {
     const Slot& sl = slot(i);
     bool value = false;
     if (sl.kind == NodeKind::Sequence) {
-      value = sl.childCount > 0 && invocation(sl.children[0]);  // Q1
+      value = sl.childCount > 0 && invocation<Traced>(sl.children[0]);  // Q1
     } else {
-      for (std::int32_t k = 0; k < sl.childCount && !value; ++k) value = invocation(sl.children[k]);  // A1
+      for (std::int32_t k = 0; k < sl.childCount && !value; ++k) value = invocation<Traced>(sl.children[k]);  // A1
     }
-    return rememberInvocation(i, value);
+    return rememberInvocation<Traced>(i, value);
   }
 
+  template <bool Traced>
   bool rememberInvocation(std::int32_t i, bool value) noexcept {
     auto& sl = slot(i);
     sl.invocationAt = epoch_;
     sl.invocation = value;
-    if (tracing_) record(i)->invocation = value ? Truth::True : Truth::False;
+    if constexpr (Traced) record<Traced>(i)->invocation = value ? Truth::True : Truth::False;
     return value;
   }
 
   // Only asked of nodes in control (A2): an inactive node has nothing to commit to.
+  template <bool Traced>
   ARBITER_HOT_INLINE bool commitment(std::int32_t i) {
     const Slot& sl = slot(i);
     if (sl.commitmentAt == epoch_) return sl.commitment;
-    return sl.behavior ? behaviorCommitment(i) : arbitratorCommitment(i);
+    return sl.behavior ? behaviorCommitment<Traced>(i) : arbitratorCommitment<Traced>(i);
   }
 
+  template <bool Traced>
   ARBITER_OUT_OF_LINE bool behaviorCommitment(std::int32_t i) {
     const Slot& sl = slot(i);
     bool value = false;
-    const bool completed = guarded(i, [&] { value = sl.behavior->commitment(*env_, now_); });
+    const bool completed = guarded<Traced>(i, [&] { value = sl.behavior->commitment(*env_, now_); });
     if (!completed) value = false;
-    if (sl.contracts.neverCommits && value) violate(i, ContractViolation::Committed);
-    return rememberCommitment(i, value);
+    if (sl.contracts.neverCommits && value) violate<Traced>(i, ContractViolation::Committed);
+    return rememberCommitment<Traced>(i, value);
   }
 
+  template <bool Traced>
   ARBITER_OUT_OF_LINE bool arbitratorCommitment(std::int32_t i) {
     const Slot& sl = slot(i);
     bool value = false;
     const auto k = sl.activeChild;
     if (k >= 0 && sl.kind == NodeKind::Sequence) {
-      value = committed(sl.children[k]) || (k + 1 < sl.childCount && invocation(sl.children[k + 1]));  // Q1
+      value = committed<Traced>(sl.children[k]) || (k + 1 < sl.childCount && invocation<Traced>(sl.children[k + 1]));  // Q1
     } else if (k >= 0) {
-      for (std::int32_t j = 0; j < sl.childCount && !value; ++j) value = applicable(sl.children[j]);  // A2
+      for (std::int32_t j = 0; j < sl.childCount && !value; ++j) value = applicable<Traced>(sl.children[j]);  // A2
     }
-    return rememberCommitment(i, value);
+    return rememberCommitment<Traced>(i, value);
   }
 
+  template <bool Traced>
   bool rememberCommitment(std::int32_t i, bool value) noexcept {
     auto& sl = slot(i);
     sl.commitmentAt = epoch_;
     sl.commitment = value;
-    if (tracing_) record(i)->commitment = value ? Truth::True : Truth::False;
+    if constexpr (Traced) record<Traced>(i)->commitment = value ? Truth::True : Truth::False;
     return value;
   }
 
   // A3: active and its commitment holds.
-  ARBITER_HOT_INLINE bool committed(std::int32_t i) { return wasActive(i) && commitment(i); }
+  template <bool Traced>
+  ARBITER_HOT_INLINE bool committed(std::int32_t i) { return wasActive(i) && commitment<Traced>(i); }
   // A3: committed, or invocable; evaluated left to right with short-circuit (S2).
-  ARBITER_HOT_INLINE bool applicable(std::int32_t i) { return committed(i) || invocation(i); }
+  template <bool Traced>
+  ARBITER_HOT_INLINE bool applicable(std::int32_t i) { return committed<Traced>(i) || invocation<Traced>(i); }
 
   // ----- evaluation (V1-V3) --------------------------------------------------------------
 
   // A6, S1: each node is evaluated at most once per tick.
+  template <bool Traced>
   ARBITER_HOT_INLINE bool evaluate(std::int32_t i) {
     const Slot& sl = slot(i);
     if (sl.evaluatedAt == epoch_) return sl.accepted;
-    return sl.behavior ? evaluateBehavior(i) : evaluateArbitrator(i);
+    return sl.behavior ? evaluateBehavior<Traced>(i) : evaluateArbitrator<Traced>(i);
   }
 
+  template <bool Traced>
   ARBITER_OUT_OF_LINE bool evaluateArbitrator(std::int32_t i) {
     auto& sl = slot(i);
     sl.evaluatedAt = epoch_;  // before select(): nothing below may evaluate it again
     sl.accepted = false;
-    const bool accepted = select(i);
+    const bool accepted = select<Traced>(i);
     sl.accepted = accepted;
     return accepted;
   }
 
+  template <bool Traced>
   ARBITER_OUT_OF_LINE bool evaluateBehavior(std::int32_t i) {
     Slot& sl = slot(i);
     sl.evaluatedAt = epoch_;
     sl.accepted = false;
     auto& command = commands_[static_cast<std::size_t>(i)];
-    if (!guarded(i, [&] { command = sl.behavior->command(*env_, now_); })) {
-      return fail(i, Outcome::CommandThrew, "command() threw");
+    if (!guarded<Traced>(i, [&] { command = sl.behavior->command(*env_, now_); })) {
+      return fail<Traced>(i, Outcome::CommandThrew, "command() threw");
     }
     if (sl.contracts.trusted) {  // V2
-      if (auto* r = record(i)) {
+      if (auto* r = record<Traced>(i)) {
         r->outcome = Outcome::Accepted;
         r->reason.assign("trusted: exempt from verification");
       }
-    } else if (!verify(i, *command)) {
+    } else if (!verify<Traced>(i, *command)) {
       return false;
     }
     sl.accepted = true;
@@ -540,45 +595,47 @@ class Graph {
   }
 
   // V1, V3: one verifier call on node i's command; a throwing verifier rejects it.
+  template <bool Traced>
   bool verify(std::int32_t i, const Cmd& command) {
     try {
       const Verdict verdict = verifier_(*env_, command, now_);
-      if (auto* r = record(i)) {
+      if (auto* r = record<Traced>(i)) {
         r->outcome = verdict.accepted ? Outcome::Accepted : Outcome::Rejected;
         r->reason = verdict.reason;
       }
       return verdict.accepted;
     } catch (const std::exception& e) {
-      if (auto* r = record(i)) r->exception.assign(e.what());
+      if (auto* r = record<Traced>(i)) r->exception.assign(e.what());
     } catch (...) {
-      if (auto* r = record(i)) r->exception.assign("unknown exception (not derived from std::exception)");
+      if (auto* r = record<Traced>(i)) r->exception.assign("unknown exception (not derived from std::exception)");
     }
-    return fail(i, Outcome::VerifierThrew, "the verifier threw on this command");  // V3
+    return fail<Traced>(i, Outcome::VerifierThrew, "the verifier threw on this command");  // V3
   }
 
+  template <bool Traced>
   bool choose(std::int32_t i, std::int32_t option, Selection why) noexcept {
     auto& sl = slot(i);
     sl.selectedChild = option;
     sl.leaf = slot(sl.children[option]).leaf;
-    if (tracing_) traceChoice(i, option, why);
+    if constexpr (Traced) traceChoice(i, option, why);
     return true;
   }
 
   ARBITER_OUT_OF_LINE void traceChoice(std::int32_t i, std::int32_t option, Selection why) noexcept {
-    auto* r = record(i);
+    auto* r = record<true>(i);
     r->outcome = Outcome::Accepted;
     r->selection = why;
     r->selectedOption = option;
-    r->reason = kChoiceReasonPrefix[static_cast<std::size_t>(why)];
-    r->reason.append(names_[static_cast<std::size_t>(child(i, option))].view());
+    r->reason = choiceReasons_[static_cast<std::size_t>(slot(child(i, option)).choiceReasons + choiceOffset(slot(i).kind, why))];
   }
 
   // ----- selection (A3-A5, P1, Q2-Q4, R1-R3, K1-K5) ----------------------------------------
 
+  template <bool Traced>
   bool select(std::int32_t i) {
     const Slot& sl = slot(i);
-    if (sl.kind == NodeKind::Sequence) return selectSequence(i);
-    if (sl.childCount == 0) return fail(i, Outcome::NoDecision, "no options");
+    if (sl.kind == NodeKind::Sequence) return selectSequence<Traced>(i);
+    if (sl.childCount == 0) return fail<Traced>(i, Outcome::NoDecision, "no options");
 
     // A4: the active option is held first when it is committed and not interruptable, or (K4)
     // while a cost arbitrator's dwell time runs and it is applicable.
@@ -587,36 +644,38 @@ class Graph {
     if (active >= 0) {
       const std::int32_t c = child(i, active);
       Selection why = Selection::None;
-      if (committed(c) && !slot(c).flags.interruptable()) {
+      if (committed<Traced>(c) && !slot(c).flags.interruptable()) {
         why = Selection::Held;
       } else if (sl.kind == NodeKind::Cost && sl.minDwell > Time{0.0} && now_ - sl.activeSince < sl.minDwell &&
-                 applicable(c)) {
+                 applicable<Traced>(c)) {
         why = Selection::Dwell;
       }
       if (why != Selection::None) {
-        if (evaluate(c)) return choose(i, active, why);
+        if (evaluate<Traced>(c)) return choose<Traced>(i, active, why);
         heldFailed = active;  // A5: falls through to the others
       }
     }
 
     switch (sl.kind) {
-      case NodeKind::Priority: return selectPriority(i, heldFailed);
-      case NodeKind::Cost: return selectCost(i, active, heldFailed);
-      case NodeKind::Random: return selectRandom(i, heldFailed);
-      default: return fail(i, Outcome::NoDecision, "unknown scheme");
+      case NodeKind::Priority: return selectPriority<Traced>(i, heldFailed);
+      case NodeKind::Cost: return selectCost<Traced>(i, active, heldFailed);
+      case NodeKind::Random: return selectRandom<Traced>(i, heldFailed);
+      default: return fail<Traced>(i, Outcome::NoDecision, "unknown scheme");
     }
   }
 
+  template <bool Traced>
   bool selectPriority(std::int32_t i, std::int32_t skip) {
     const Slot& sl = slot(i);
     for (std::int32_t k = 0; k < sl.childCount; ++k) {
       if (k == skip) continue;
       const std::int32_t c = sl.children[k];
-      if (applicable(c) && evaluate(c)) return choose(i, k, Selection::FirstApplicable);  // P1
+      if (applicable<Traced>(c) && evaluate<Traced>(c)) return choose<Traced>(i, k, Selection::FirstApplicable);  // P1
     }
-    return fail(i, Outcome::NoDecision, "no option applicable and accepted");
+    return fail<Traced>(i, Outcome::NoDecision, "no option applicable and accepted");
   }
 
+  template <bool Traced>
   bool selectCost(std::int32_t i, std::int32_t active, std::int32_t skip) {
     const Slot& sl = slot(i);
     std::int32_t best = -1;
@@ -624,19 +683,19 @@ class Graph {
     for (std::int32_t k = 0; k < sl.childCount; ++k) {
       if (k == skip) continue;
       const std::int32_t c = sl.children[k];
-      if (!applicable(c) || !evaluate(c)) continue;  // K1
+      if (!applicable<Traced>(c) || !evaluate<Traced>(c)) continue;  // K1
       double cost = 0.0;
       const auto& command = *commands_[static_cast<std::size_t>(slot(c).leaf)];
-      if (!guarded(c, [&] { cost = (*slot(c).estimator)(*env_, command, now_); })) {
-        fail(c, Outcome::CostFailed, "the cost estimator threw");  // K2
+      if (!guarded<Traced>(c, [&] { cost = (*slot(c).estimator)(*env_, command, now_); })) {
+        fail<Traced>(c, Outcome::CostFailed, "the cost estimator threw");  // K2
         continue;
       }
       if (std::isnan(cost)) {
-        fail(c, Outcome::CostFailed, "the cost estimate is NaN");  // K2
+        fail<Traced>(c, Outcome::CostFailed, "the cost estimate is NaN");  // K2
         continue;
       }
       const double effective = k == active ? cost - sl.hysteresis : cost;  // K3
-      if (auto* r = record(c)) {
+      if (auto* r = record<Traced>(c)) {
         r->hasCost = true;
         r->cost = cost;
         r->effectiveCost = effective;
@@ -647,10 +706,11 @@ class Graph {
         bestCost = effective;
       }
     }
-    if (best < 0) return fail(i, Outcome::NoDecision, "no option applicable, accepted and costed");
-    return choose(i, best, Selection::LowestCost);
+    if (best < 0) return fail<Traced>(i, Outcome::NoDecision, "no option applicable, accepted and costed");
+    return choose<Traced>(i, best, Selection::LowestCost);
   }
 
+  template <bool Traced>
   bool selectRandom(std::int32_t i, std::int32_t skip) {
     Slot& sl = slot(i);
     // Each arbitrator owns the slice of the candidate pool beside its options, so a nested
@@ -658,7 +718,7 @@ class Graph {
     std::int32_t* candidates = candidates_.data() + (sl.children - childIndex_.data());
     std::int32_t count = 0;
     for (std::int32_t k = 0; k < sl.childCount; ++k) {
-      if (k != skip && applicable(child(i, k))) candidates[count++] = k;  // R2
+      if (k != skip && applicable<Traced>(child(i, k))) candidates[count++] = k;  // R2
     }
     while (count > 0) {
       double total = 0.0;
@@ -674,31 +734,32 @@ class Graph {
         }
       }
       const std::int32_t k = candidates[pick];
-      if (evaluate(child(i, k))) return choose(i, k, Selection::RandomDraw);
+      if (evaluate<Traced>(child(i, k))) return choose<Traced>(i, k, Selection::RandomDraw);
       std::copy(candidates + pick + 1, candidates + count, candidates + pick);  // R3: drop it, draw again
       --count;
     }
-    return fail(i, Outcome::NoDecision, "no option applicable and accepted");
+    return fail<Traced>(i, Outcome::NoDecision, "no option applicable and accepted");
   }
 
+  template <bool Traced>
   bool selectSequence(std::int32_t i) {
     const Slot& sl = slot(i);
-    if (sl.childCount == 0) return fail(i, Outcome::NoDecision, "no steps");
+    if (sl.childCount == 0) return fail<Traced>(i, Outcome::NoDecision, "no steps");
     const std::int32_t k = sl.activeChild;
-    if (k >= 0 && commitment(i)) {
+    if (k >= 0 && commitment<Traced>(i)) {
       const std::int32_t current = child(i, k);
-      if (committed(current)) {  // Q3: stay while the step's commitment holds
-        if (evaluate(current)) return choose(i, k, Selection::SequenceContinue);
-        return fail(i, Outcome::NoDecision, "the committed step failed: the sequence aborts (Q4)");
+      if (committed<Traced>(current)) {  // Q3: stay while the step's commitment holds
+        if (evaluate<Traced>(current)) return choose<Traced>(i, k, Selection::SequenceContinue);
+        return fail<Traced>(i, Outcome::NoDecision, "the committed step failed: the sequence aborts (Q4)");
       }
       // Commitment of the sequence without the step's: the next step is invocable (Q1).
-      if (evaluate(child(i, k + 1))) return choose(i, k + 1, Selection::SequenceAdvance);
-      return fail(i, Outcome::NoDecision, "the next step failed: the sequence aborts (Q4)");
+      if (evaluate<Traced>(child(i, k + 1))) return choose<Traced>(i, k + 1, Selection::SequenceAdvance);
+      return fail<Traced>(i, Outcome::NoDecision, "the next step failed: the sequence aborts (Q4)");
     }
     const std::int32_t first = child(i, 0);  // Q2: (re-)enter through the first step
-    if (!invocation(first)) return fail(i, Outcome::NoDecision, "the first step is not invocable");
-    if (evaluate(first)) return choose(i, 0, Selection::SequenceEnter);
-    return fail(i, Outcome::NoDecision, "the first step failed");
+    if (!invocation<Traced>(first)) return fail<Traced>(i, Outcome::NoDecision, "the first step is not invocable");
+    if (evaluate<Traced>(first)) return choose<Traced>(i, 0, Selection::SequenceEnter);
+    return fail<Traced>(i, Outcome::NoDecision, "the first step failed");
   }
 
   // ----- state update and lifecycle (G1, L1-L4) ------------------------------------------
@@ -706,6 +767,7 @@ class Graph {
   // The new path (G2) is compared with the old one, kept in path_: both start at the root, so
   // they share a prefix and differ below it. The prefix stays in control (L3); only the old
   // tail loses control and only the new tail gains it.
+  template <bool Traced>
   void commit(bool decided) {
     // The shared prefix. An accepted arbitrator has a selected option and a behavior none, so
     // the walk ends at the behavior.
@@ -720,20 +782,20 @@ class Graph {
     for (std::size_t d = pathLength_; d-- > shared;) {
       const auto j = path_[d];
       auto& sl = slot(j);
-      guarded(j, [&] { sl.node->loseControl(*env_, now_); });
+      guarded<Traced>(j, [&] { sl.node->loseControl(*env_, now_); });
       sl.inControl = false;
       sl.activeChild = -1;
       sl.activeSince = Time{0.0};  // G1: no active option, no time
-      if (auto* r = record(j)) r->lostControl = true;
+      if (auto* r = record<Traced>(j)) {
+        r->activeAfter = false;
+        r->lostControl = true;
+      }
     }
     // G1: the last node of the shared prefix changes its active option if the paths part below it.
     if (shared > 0 && i >= 0) {
       auto& sl = slot(path_[shared - 1]);
       sl.activeChild = sl.selectedChild;
       sl.activeSince = now_;  // K4's clock
-    }
-    if (tracing_) {  // the shared prefix was in control before: its records are noted already
-      for (std::size_t d = 0; d < shared; ++d) trace_.nodes[static_cast<std::size_t>(path_[d])].activeAfter = true;
     }
     // L1: nodes entering control gain it, root first (the rest of the new path). G1: the new
     // active path.
@@ -745,10 +807,10 @@ class Graph {
         sl.activeChild = k;
         sl.activeSince = now_;  // K4's clock
       }
-      if (auto* r = record(i)) r->activeAfter = true;
+      if (auto* r = record<Traced>(i)) r->activeAfter = true;
       sl.inControl = true;
-      guarded(i, [&] { sl.node->gainControl(*env_, now_); });
-      if (auto* r = record(i)) r->gainedControl = true;
+      guarded<Traced>(i, [&] { sl.node->gainControl(*env_, now_); });
+      if (auto* r = record<Traced>(i)) r->gainedControl = true;
       path_[length++] = i;
       i = k >= 0 ? sl.children[k] : -1;
     }
@@ -763,11 +825,11 @@ class Graph {
   GraphStructure structure_;
   std::vector<std::optional<Cmd>> commands_;
   std::vector<Reason> names_;  // each node's name, as a decision's reason (made once)
+  std::vector<Reason> choiceReasons_;  // an arbitrator's trace reason for each option and selection (made once)
   std::vector<std::int32_t> candidates_;  // random arbitrators: a slice per arbitrator, as childIndex_
   std::vector<std::int32_t> path_;        // the nodes in control, root first (G1); pathLength_ of them
   std::size_t pathLength_ = 0;
-  std::vector<std::uint8_t> recorded_;    // per node: its trace record was written since it was cleared
-  std::vector<std::int32_t> dirty_;       // the nodes with recorded_ set; dirtyCount_ of them
+  std::vector<std::int32_t> dirty_;       // the nodes whose records the last traced tick wrote; dirtyCount_ of them
   std::size_t dirtyCount_ = 0;
   DecisionTrace trace_;
   std::uint32_t epoch_ = 0;  // memo generation (S1), one per tick
