@@ -101,6 +101,9 @@ std::string stateUpdate(const Run& run) {
     for (std::size_t i = 0; i < s.size(); ++i) {
       if (a.activeOption[i] >= 0 && !on[i]) return "node " + nameOf(run, static_cast<std::int32_t>(i)) + " has an active option but is not in control (G1)";
       if (s[i].kind != NodeKind::Random && a.rng[i] != r.before.rng[i]) return "a generator state of a non-random node changed (G1)";
+      if (a.activeOption[i] < 0 && a.activeSince[i] != 0.0) {  // G1: not in control, no time
+        return "node " + nameOf(run, static_cast<std::int32_t>(i)) + " has no active option but a dwell clock (G1: since = 0)";
+      }
     }
     if (r.pathAfter != path) return "Graph::activePath() " + pathText(run, r.pathAfter) + " disagrees with state() " + pathText(run, path);
     // G2: since' = since if in control before with the same option, else now.
@@ -346,7 +349,8 @@ std::string costOrder(const Run& run) {
       bool known = true;
       if (active >= 0) {
         const auto c = childOf(run, i, active);
-        const bool dwell = r.time - r.before.activeSince[u] < n.minDwell && cond.applicable[static_cast<std::size_t>(c)];
+        const bool dwell = n.minDwell > 0.0 && r.time - r.before.activeSince[u] < n.minDwell &&  // K4
+                           cond.applicable[static_cast<std::size_t>(c)];
         if (held(run, cond, c) || dwell) {
           if (accepted(run, r, c, known)) expected = active;
           else heldFailed = active;
@@ -365,7 +369,7 @@ std::string costOrder(const Run& run) {
           const auto leaf = leafOfOption(run, r, c);
           if (leaf < 0) return "cost " + nameOf(run, i) + ": the accepted option " + nameOf(run, c) + " ends at no behavior";
           const double cost = input(r, leaf).cost;
-          if (std::isnan(cost)) continue;  // K2
+          if (std::isnan(cost) || input(r, leaf).costThrows) continue;  // K2
           const double effective = k == active ? cost - n.hysteresis : cost;  // K3
           if (choice < 0 || effective < best || (effective == best && k == active)) {
             choice = k;
@@ -453,14 +457,21 @@ std::string lifecycle(const Run& run) {
       const auto name = nameOf(run, e.node);
       if (e.time != r.time) return where(r, t) + "a notification carries the wrong time (L1, L2)";
       if (++notified[u] > 1) return where(r, t) + name + " was notified twice in one tick (L1-L3)";
+      const auto parent = run.structure[u].parent;
       if (e.gained) {
         gainSeen = true;
+        if (parent >= 0 && !inCtl[static_cast<std::size_t>(parent)]) {
+          return where(r, t) + name + " gained control before its parent (L1: root first)";
+        }
         if (inCtl[u]) return where(r, t) + name + " gained control twice without losing it in between (I6)";
         if (!after[u]) return where(r, t) + name + " gained control but is not on the new active path (L1, I6)";
         inCtl[u] = true;
       } else {
         if (gainSeen) return where(r, t) + name + " lost control after another node gained it (L2: losses first)";
         if (!inCtl[u]) return where(r, t) + name + " lost control without having it (I6)";
+        if (parent >= 0 && before[static_cast<std::size_t>(parent)] && !inCtl[static_cast<std::size_t>(parent)]) {
+          return where(r, t) + name + " lost control after its parent (L2: deepest first)";
+        }
         if (after[u]) return where(r, t) + name + " lost control but stays on the active path (L3)";
         inCtl[u] = false;
       }
@@ -471,7 +482,7 @@ std::string lifecycle(const Run& run) {
       if (x.gainedControl != (!before[u] && after[u]) || x.lostControl != (before[u] && !after[u])) {
         return where(r, t) + "the trace's gain/lose marks of " + nameOf(run, i) + " do not match the change of control (L1-L3)";
       }
-      if (run.structure[u].kind == NodeKind::Behavior && inCtl[u] != after[u]) {
+      if (inCtl[u] != after[u]) {
         return where(r, t) + nameOf(run, i) + (after[u] ? " is in control without having gained it" : " left control without losing it") + " (I6)";
       }
     }
@@ -515,6 +526,55 @@ std::string contractMonitors(const Run& run) {
   });
 }
 
+namespace {
+
+// S2, V1, V2, K1: what the kernel computed in a tick (the conditions in its trace, the calls into
+// behaviors, verifier and estimators) is exactly what the reference's lazy reading computes.
+std::string computedAsReference(const Run& run, const TickRecord& r, const ReferenceTick& ref) {
+  const auto expect = [](bool computed, bool value) {
+    return computed ? (value ? arb::Truth::True : arb::Truth::False) : arb::Truth::NotEvaluated;
+  };
+  const auto cond = conditions(run.structure, r.before, r.inputs);
+  const auto text = [](arb::Truth t) {
+    return std::string(t == arb::Truth::NotEvaluated ? "not evaluated" : t == arb::Truth::True ? "true" : "false");
+  };
+  for (std::size_t u = 0; u < run.structure.size() && u < r.trace.nodes.size(); ++u) {
+    const auto node = static_cast<std::int32_t>(u);
+    const auto& rec = r.trace.nodes[u];
+    const auto inv = expect(ref.invocationComputed[u], cond.inv[u]);
+    if (rec.invocation != inv) {
+      return "the invocation of " + nameOf(run, node) + " is " + text(rec.invocation) + " in the trace, S2 computes " + text(inv);
+    }
+    const auto com = expect(ref.commitmentComputed[u], cond.com[u]);
+    if (rec.commitment != com) {
+      return "the commitment of " + nameOf(run, node) + " is " + text(rec.commitment) + " in the trace, S2 computes " + text(com);
+    }
+    const auto& calls = r.calls[u];
+    if (isLeaf(run, node)) {
+      if (calls.invocation != (ref.invocationComputed[u] ? 1 : 0) || calls.commitment != (ref.commitmentComputed[u] ? 1 : 0)) {
+        return "behavior " + nameOf(run, node) + " was asked invocation " + std::to_string(calls.invocation) +
+               "x and commitment " + std::to_string(calls.commitment) + "x, S1/S2 say " +
+               std::to_string(ref.invocationComputed[u] ? 1 : 0) + "x and " + std::to_string(ref.commitmentComputed[u] ? 1 : 0) + "x";
+      }
+      if (calls.command != (ref.evaluated[u] ? 1 : 0)) {
+        return "the command of " + nameOf(run, node) + " was computed " + std::to_string(calls.command) + "x, V1/S1 say " +
+               std::to_string(ref.evaluated[u] ? 1 : 0) + "x";
+      }
+      if (calls.verify != (ref.verified[u] ? 1 : 0)) {
+        return "the verifier was called " + std::to_string(calls.verify) + "x on the command of " + nameOf(run, node) +
+               ", V1/V2 say " + std::to_string(ref.verified[u] ? 1 : 0) + "x";
+      }
+    }
+    if (calls.estimate != (ref.costed[u] ? 1 : 0)) {
+      return "the cost estimator of option " + nameOf(run, node) + " was called " + std::to_string(calls.estimate) +
+             "x, K1/S1 say " + std::to_string(ref.costed[u] ? 1 : 0) + "x";
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
 std::string conformance(const Run& run) {
   return forEachTick(run, [&](const TickRecord& r) -> std::string {
     const auto ref = referenceTick(run.structure, r.before, r.inputs, r.time);
@@ -523,11 +583,8 @@ std::string conformance(const Run& run) {
              (ref.decided ? nameOf(run, ref.leaf) : std::string("nothing"));
     }
     if (!sameDefinedState(ref.after, r.after)) return "the state after the tick differs from the reference model's (G2)";
-    std::vector<arb::LifecycleEvent> refEvents;
-    for (const auto& e : ref.events) {
-      if (isLeaf(run, e.node)) refEvents.push_back(e);
-    }
-    if (refEvents != r.events) return "the lifecycle notifications differ from the reference model's (L1-L3)";
+    if (ref.events != r.events) return "the lifecycle notifications differ from the reference model's (L1-L3)";
+    if (auto why = computedAsReference(run, r, ref); !why.empty()) return why;
     for (std::size_t u = 0; u < run.structure.size(); ++u) {
       if (isLeaf(run, static_cast<std::int32_t>(u)) || !ref.evaluated[u]) continue;
       if (ref.accepted[u] != (selected(r, static_cast<std::int32_t>(u)) >= 0) ||

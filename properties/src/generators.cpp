@@ -166,6 +166,9 @@ rc::Gen<arb::LeafInputs> genLeaf(InputConfig config) {
                                                        {1, arb::Fault::InvocationThrows},
                                                        {1, arb::Fault::CommitmentThrows},
                                                        {1, arb::Fault::CommandThrows}});
+      // A throwing cost estimator (K2) is a fault of the estimator, not of the behavior: no
+      // contract of the behavior excludes it.
+      v.costThrows = *rc::gen::weightedElement<bool>({{15, false}, {1, true}});
     }
     return v;
   });
@@ -326,6 +329,7 @@ std::string leafText(const arb::LeafInputs& v) {
     case arb::Fault::CommitmentThrows: out += "!com"; break;
     case arb::Fault::CommandThrows: out += "!cmd"; break;
   }
+  if (v.costThrows) out += "!cost";
   return out;
 }
 
@@ -343,7 +347,7 @@ std::string showInputs(const arb::AbstractInputs& in) {
 }
 
 std::string showTicks(const std::vector<arb::AbstractInputs>& ticks) {
-  std::string out = "  (per node index: i invocable, c committed, x rejected, $ cost, ! throws in inv/com/cmd)";
+  std::string out = "  (per node index: i invocable, c committed, x rejected, $ cost, ! throws in inv/com/cmd/cost)";
   for (std::size_t k = 0; k < ticks.size(); ++k) out += "\n  tick " + std::to_string(k) + ": " + showInputs(ticks[k]);
   return out;
 }

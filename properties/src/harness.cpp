@@ -9,8 +9,12 @@ namespace arbiter::properties {
 
 namespace {
 
-arb::Verifier<arb::AbstractInputs, arb::AbstractCommand> verifierFor(bool throws) {
-  return [throws](const arb::AbstractInputs&, const arb::AbstractCommand& c, arb::Time) {
+using Counters = std::shared_ptr<std::vector<arb::CallCounts>>;
+
+// The abstract verifier, counting its calls per behavior (V1, V2).
+arb::Verifier<arb::AbstractInputs, arb::AbstractCommand> verifierFor(bool throws, Counters counts) {
+  return [throws, counts](const arb::AbstractInputs&, const arb::AbstractCommand& c, arb::Time) {
+    if (c.leaf >= 0 && static_cast<std::size_t>(c.leaf) < counts->size()) ++(*counts)[static_cast<std::size_t>(c.leaf)].verify;
     if (c.accepted) return arb::Verdict::accept();
     if (throws) throw std::runtime_error("scripted verifier fault");
     return arb::Verdict::reject("rejected by the tick's inputs");
@@ -33,7 +37,27 @@ Harness::Harness(arb::GraphStructure structure, HarnessOptions options)
     for (auto& n : built) n.contracts = arb::Contracts{.alwaysInvocable = false, .neverCommits = false,
                                                       .trusted = n.contracts.trusted, .noThrow = false};
   }
-  graph_ = std::make_unique<arb::AbstractGraph>(arb::buildAbstract(built, log_), verifierFor(options.verifierThrows));
+  counts_->resize(structure_.size());
+  using Env = arb::AbstractInputs;
+  using Cmd = arb::AbstractCommand;
+  auto log = log_;
+  auto counts = counts_;
+  auto root = arb::buildFromStructure<Env, Cmd>(
+      built,
+      [&](const arb::NodeInfo& info, std::int32_t index) {
+        auto b = std::make_shared<arb::AbstractBehavior>(info.name, index, info.contracts, log);
+        behaviors_.push_back(b.get());
+        return b;
+      },
+      // The abstract estimator, counting its calls per option (K1, S1).
+      [&](const arb::NodeInfo&, std::int32_t option) -> arb::CostEstimator<Env, Cmd> {
+        return [counts, option](const Env&, const Cmd& c, arb::Time) {
+          ++(*counts)[static_cast<std::size_t>(option)].estimate;
+          return arb::abstractCost(c);
+        };
+      },
+      log);  // arbitrators log their notifications too (L1, L2 across levels)
+  graph_ = std::make_unique<arb::AbstractGraph>(std::move(root), verifierFor(options.verifierThrows, counts_));
 }
 
 TickRecord Harness::tick(const arb::AbstractInputs& inputs, double time) {
@@ -42,6 +66,8 @@ TickRecord Harness::tick(const arb::AbstractInputs& inputs, double time) {
   r.inputs = inputs;
   r.before = graph_->state();
   log_->clear();
+  for (auto& c : *counts_) c = arb::CallCounts{};
+  for (auto* b : behaviors_) b->resetCalls();
   try {
     const auto decision = graph_->tick(inputs, arb::Time{time});
     r.command = decision.command;
@@ -63,6 +89,8 @@ TickRecord Harness::tick(const arb::AbstractInputs& inputs, double time) {
     if (const auto* b = dynamic_cast<const arb::AbstractBehavior*>(&graph_->node(static_cast<std::int32_t>(i)))) {
       r.calls[i] = b->callsAt(arb::Time{time});
     }
+    r.calls[i].verify = (*counts_)[i].verify;
+    r.calls[i].estimate = (*counts_)[i].estimate;
   }
   return r;
 }
@@ -80,7 +108,8 @@ Run runTable(const arb::GraphStructure& structure, const std::vector<arb::Abstra
   Harness h(structure, options.harness);
   if (options.start) h.restore(*options.start);
   for (std::size_t k = 0; k < table.size(); ++k) {
-    run.ticks.push_back(h.tick(table[k], options.startTime + static_cast<double>(k)));
+    const double time = k < options.times.size() ? options.times[k] : options.startTime + static_cast<double>(k);
+    run.ticks.push_back(h.tick(table[k], time));
     if (run.ticks.back().escaped) break;
   }
   return run;

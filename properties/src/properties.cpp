@@ -45,6 +45,15 @@ Case drawCase(const Scope& scope, bool wellFormed, InputConfig inputs = {}) {
     c.options.startTime = kRestoredStart;
   }
   c.table = *genTicks(c.structure, scope.maxTicks, inputs);
+  // A third of the cases run on a clock that repeats and goes back: the rules hold whatever the
+  // caller's times (K4 says so for the dwell time); the rest run one second apart.
+  if (*rc::gen::weightedElement<int>({{2, 0}, {1, 1}}) == 1) {
+    double t = c.options.startTime;
+    for (std::size_t k = 0; k < c.table.size(); ++k) {
+      c.options.times.push_back(t);
+      t += *rc::gen::element(1.0, 1.0, 0.0, -1.0, -2.5, 0.5, 3.0);
+    }
+  }
   return c;
 }
 
@@ -184,7 +193,8 @@ std::vector<Property> makeRegistry() {
        false, &contractMonitors},
       {"Determinism", "G1, R1", "the same state and inputs give the same decisions, traces and notifications", false, &determinism},
       {"Replay", "G1", "restoring a recorded state and re-running the table reproduces the recording", false, &replay},
-      {"Conformance", "all", "the kernel agrees with the reference model of docs/semantics.md (reference.hpp) tick by tick",
+      {"Conformance", "all: G2, S1, S2, A1-A6, P1, Q1-Q4, R1-R3, K1-K4, V1, V2, L1-L3, D1",
+       "the kernel agrees with the reference model of docs/semantics.md (reference.hpp) tick by tick, also in what it computes",
        false, &simple<&conformance>},
   };
 }

@@ -99,6 +99,49 @@ ReferenceTick referenceTick(const arb::GraphStructure& s, const arb::GraphState&
   const auto n = s.size();
   const auto cond = conditions(s, before, in);
   ReferenceTick out;
+  out.invocationComputed.assign(n, false);
+  out.commitmentComputed.assign(n, false);
+  out.verified.assign(n, false);
+  out.costed.assign(n, false);
+  // S2: the conditions as the rules read them, left to right with short-circuit; the values
+  // are those of `cond` (they do not depend on the order), the reads mark what is computed.
+  std::function<bool(std::int32_t)> inv, com, committed, applicable;
+  inv = [&](std::int32_t node) -> bool {
+    const auto i = static_cast<std::size_t>(node);
+    if (!out.invocationComputed[i]) {
+      out.invocationComputed[i] = true;
+      const auto& info = s[i];
+      if (info.kind == NodeKind::Sequence) {
+        if (!info.children.empty()) inv(info.children[0]);  // A1
+      } else if (info.kind != NodeKind::Behavior) {
+        for (auto c : info.children) {
+          if (inv(c)) break;  // A1: the first witness ends the scan
+        }
+      }
+    }
+    return cond.inv[i];
+  };
+  com = [&](std::int32_t node) -> bool {  // A2: read only for nodes in control
+    const auto i = static_cast<std::size_t>(node);
+    if (!out.commitmentComputed[i]) {
+      out.commitmentComputed[i] = true;
+      const auto& info = s[i];
+      const auto k = before.activeOption[i];
+      const auto m = static_cast<std::int32_t>(info.children.size());
+      if (info.kind != NodeKind::Behavior && k >= 0 && k < m) {
+        if (info.kind == NodeKind::Sequence) {
+          if (!committed(info.children[static_cast<std::size_t>(k)]) && k + 1 < m) inv(info.children[static_cast<std::size_t>(k + 1)]);
+        } else {
+          for (auto c : info.children) {
+            if (applicable(c)) break;
+          }
+        }
+      }
+    }
+    return cond.com[i];
+  };
+  committed = [&](std::int32_t node) { return cond.wasActive[static_cast<std::size_t>(node)] && com(node); };  // A3
+  applicable = [&](std::int32_t node) { return committed(node) || inv(node); };               // A3
   out.evaluated.assign(n, false);
   out.accepted.assign(n, false);
   out.selected.assign(n, -1);
@@ -119,6 +162,7 @@ ReferenceTick referenceTick(const arb::GraphStructure& s, const arb::GraphState&
       return true;
     };
     if (info.kind == NodeKind::Behavior) {
+      out.verified[i] = in.nodes[i].fault != arb::Fault::CommandThrows && !info.contracts.trusted;  // V1, V2
       out.accepted[i] = leafAccepted(info, in.nodes[i]);
       if (out.accepted[i]) leafOf[i] = node;
       return out.accepted[i];
@@ -126,20 +170,23 @@ ReferenceTick referenceTick(const arb::GraphStructure& s, const arb::GraphState&
     const auto active = cond.wasActive[i] ? before.activeOption[i] : -1;
     if (info.kind == NodeKind::Sequence) {
       if (m == 0) return false;
-      if (active >= 0 && cond.com[i]) {  // Q3
+      if (active >= 0 && com(node)) {  // Q3
         const auto current = child(active);
-        if (cond.committed[static_cast<std::size_t>(current)]) return eval(current) ? pick(active) : false;
+        if (committed(current)) return eval(current) ? pick(active) : false;
         return eval(child(active + 1)) ? pick(active + 1) : false;  // Q4 on failure
       }
-      if (!cond.inv[static_cast<std::size_t>(child(0))]) return false;  // Q2
+      if (!inv(child(0))) return false;  // Q2
       return eval(child(0)) ? pick(0) : false;
     }
     if (m == 0) return false;
     std::int32_t heldFailed = -1;
     if (active >= 0) {  // A4, K4
-      const auto c = static_cast<std::size_t>(child(active));
-      bool held = cond.committed[c] && !interruptable(s, child(active));
-      if (!held && info.kind == NodeKind::Cost && now - before.activeSince[i] < info.minDwell && cond.applicable[c]) held = true;
+      bool held = committed(child(active)) && !interruptable(s, child(active));
+      // K4: only a positive dwell time holds, whatever the times (they may go backwards).
+      if (!held && info.kind == NodeKind::Cost && info.minDwell > 0.0 && now - before.activeSince[i] < info.minDwell &&
+          applicable(child(active))) {
+        held = true;
+      }
       if (held) {
         if (eval(child(active))) return pick(active);
         heldFailed = active;  // A5
@@ -147,7 +194,7 @@ ReferenceTick referenceTick(const arb::GraphStructure& s, const arb::GraphState&
     }
     if (info.kind == NodeKind::Priority) {  // P1
       for (std::int32_t k = 0; k < m; ++k) {
-        if (k != heldFailed && cond.applicable[static_cast<std::size_t>(child(k))] && eval(child(k))) return pick(k);
+        if (k != heldFailed && applicable(child(k)) && eval(child(k))) return pick(k);
       }
       return false;
     }
@@ -155,9 +202,11 @@ ReferenceTick referenceTick(const arb::GraphStructure& s, const arb::GraphState&
       std::int32_t best = -1;
       double bestCost = 0.0;
       for (std::int32_t k = 0; k < m; ++k) {
-        if (k == heldFailed || !cond.applicable[static_cast<std::size_t>(child(k))] || !eval(child(k))) continue;
-        const double cost = in.nodes[static_cast<std::size_t>(leafOf[static_cast<std::size_t>(child(k))])].cost;
-        if (std::isnan(cost)) continue;  // K2
+        if (k == heldFailed || !applicable(child(k)) || !eval(child(k))) continue;
+        out.costed[static_cast<std::size_t>(child(k))] = true;  // K1: each accepted candidate once
+        const auto& leafInputs = in.nodes[static_cast<std::size_t>(leafOf[static_cast<std::size_t>(child(k))])];
+        const double cost = leafInputs.cost;
+        if (leafInputs.costThrows || std::isnan(cost)) continue;  // K2: the option fails
         const double effective = k == active ? cost - info.hysteresis : cost;
         const bool better = best < 0 || effective < bestCost || (effective == bestCost && k == active);
         if (better) {
@@ -170,7 +219,7 @@ ReferenceTick referenceTick(const arb::GraphStructure& s, const arb::GraphState&
     // Random: R2-R3.
     std::vector<std::int32_t> candidates;
     for (std::int32_t k = 0; k < m; ++k) {
-      if (k != heldFailed && cond.applicable[static_cast<std::size_t>(child(k))]) candidates.push_back(k);
+      if (k != heldFailed && applicable(child(k))) candidates.push_back(k);
     }
     while (!candidates.empty()) {
       double total = 0.0;
@@ -192,7 +241,7 @@ ReferenceTick referenceTick(const arb::GraphStructure& s, const arb::GraphState&
     return false;
   };
 
-  out.decided = !s.empty() && cond.applicable[0] && eval(0);  // D1
+  out.decided = !s.empty() && applicable(0) && eval(0);  // D1
   out.leaf = out.decided ? leafOf[0] : -1;
 
   // G2: the new path and state.

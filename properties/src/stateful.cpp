@@ -27,14 +27,6 @@ struct LifecycleSut {
 
 using LifecycleCommand = rc::state::Command<LifecycleModel, LifecycleSut>;
 
-std::vector<arb::LifecycleEvent> behaviorsOnly(const arb::GraphStructure& s, const std::vector<arb::LifecycleEvent>& all) {
-  std::vector<arb::LifecycleEvent> out;
-  for (const auto& e : all) {
-    if (s[static_cast<std::size_t>(e.node)].kind == arb::NodeKind::Behavior) out.push_back(e);
-  }
-  return out;
-}
-
 void checkAlternation(const LifecycleModel& m, const std::vector<arb::LifecycleEvent>& events) {
   auto balance = m.balance;
   for (const auto& e : events) {
@@ -64,8 +56,7 @@ struct TickCommand final : LifecycleCommand {
     const auto ref = referenceTick(m.structure, m.state, inputs, m.time);
     const auto r = sut.harness.tick(inputs, m.time);
     RC_ASSERT(!r.escaped);
-    const auto expected = behaviorsOnly(m.structure, ref.events);
-    RC_ASSERT(r.events == expected);
+    RC_ASSERT(r.events == ref.events);  // arbitrators' notifications included
     checkAlternation(m, ref.events);
     RC_ASSERT(r.leaf == ref.leaf);
     if (r.command) {
@@ -96,7 +87,7 @@ struct ResetCommand final : LifecycleCommand {
 
   void run(const LifecycleModel& m, LifecycleSut& sut) const override {
     const auto events = sut.harness.reset(m.time);
-    RC_ASSERT(events == behaviorsOnly(m.structure, expected(m)));
+    RC_ASSERT(events == expected(m));
     RC_ASSERT(sameDefinedState(sut.harness.state(), initialState(m.structure)));
   }
 

@@ -352,6 +352,22 @@ TEST(RuleK2, NanCostOrThrowingEstimatorMakesTheOptionFail) {
   EXPECT_EQ(chosen(g.tick({}, at(1))), "A");
 }
 
+// Found by the property suite's throwing estimators (C_ContractMonitors): the estimator is not a
+// call of the behavior, so its exception is no breach of the behavior's noThrow (C4).
+TEST(RuleK2, ThrowingEstimatorIsNoContractBreachOfTheOption) {
+  Probes p;
+  auto a = p.make("A", true, false, Contracts{.noThrow = true});
+  auto cost = std::make_shared<Cost>("Cost", probeCost());
+  cost->addOption(a, {}, [](const World&, const Cmd&, Time) -> double { throw std::runtime_error("no estimate"); });
+  auto root = std::make_shared<Priority>("Root");
+  root->addOption(cost).addOption(p.fallback());
+  TestGraph g(root, probeVerifier());
+  EXPECT_EQ(chosen(g.tick({}, at(0))), "SafeStop");
+  EXPECT_EQ(g.trace().nodes[2].outcome, Outcome::CostFailed);
+  EXPECT_EQ(g.trace().nodes[2].exception.view(), "no estimate");
+  EXPECT_EQ(g.trace().nodes[2].violations, ContractViolation::None);
+}
+
 TEST(RuleK3, SwitchingNeedsAnImprovementLargerThanTheHysteresis) {
   CostFixture f(CostSettings{2.0, Time{0.0}});
   f.costs(0.0, 1.0, 1.0);

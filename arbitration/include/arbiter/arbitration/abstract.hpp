@@ -31,6 +31,7 @@ struct LeafInputs {
   bool accepted = true;  ///< the verifier's verdict on its command
   double cost = 0.0;     ///< the cost estimate of its command (and of any option it ends)
   Fault fault = Fault::None;
+  bool costThrows = false;  ///< a cost estimator applied to its command throws (K2)
 
   friend bool operator==(const LeafInputs&, const LeafInputs&) = default;
 };
@@ -46,6 +47,7 @@ struct AbstractCommand {
   std::int32_t leaf = -1;
   bool accepted = true;
   double cost = 0.0;
+  bool costThrows = false;  ///< cost estimators throw on it
   friend bool operator==(const AbstractCommand&, const AbstractCommand&) = default;
 };
 
@@ -62,6 +64,8 @@ struct CallCounts {
   int invocation = 0;
   int commitment = 0;
   int command = 0;
+  int verify = 0;    ///< verifier calls on its command (counted by the caller's verifier)
+  int estimate = 0;  ///< cost estimator calls for it as an option (counted by the caller's estimator)
 };
 
 class AbstractBehavior final : public Behavior<AbstractInputs, AbstractCommand> {
@@ -86,7 +90,7 @@ class AbstractBehavior final : public Behavior<AbstractInputs, AbstractCommand> 
     ++calls(now).command;
     const auto& v = at(in);
     if (v.fault == Fault::CommandThrows) throw std::runtime_error("scripted fault in command");
-    return AbstractCommand{index_, v.accepted, v.cost};
+    return AbstractCommand{index_, v.accepted, v.cost, v.costThrows};
   }
   void gainControl(const AbstractInputs&, Time now) override {
     if (log_) log_->push_back({index_, true, now.count()});
@@ -96,6 +100,8 @@ class AbstractBehavior final : public Behavior<AbstractInputs, AbstractCommand> 
   }
 
   [[nodiscard]] std::int32_t index() const noexcept { return index_; }
+  /// Starts counting a new tick (a tick at the time of the last one counts from zero too).
+  void resetCalls() noexcept { counts_ = CallCounts{}; }
   /// Calls in the tick at `now` (counts restart when the time changes).
   [[nodiscard]] const CallCounts& callsAt(Time now) const noexcept {
     static const CallCounts none{};
@@ -123,18 +129,44 @@ class AbstractBehavior final : public Behavior<AbstractInputs, AbstractCommand> 
   Time countedAt_{-1.0e300};
 };
 
+/// An arbitrator of a scheme that also logs its own gain/lose notifications, as a user's
+/// subclass would see them (L1, L2 across levels: root first, deepest first).
+template <template <typename, typename> class Scheme, typename Env, typename Cmd>
+class ObservedArbitrator final : public Scheme<Env, Cmd> {
+ public:
+  template <typename... Args>
+  ObservedArbitrator(std::int32_t index, std::shared_ptr<std::vector<LifecycleEvent>> log, Args&&... args)
+      : Scheme<Env, Cmd>(std::forward<Args>(args)...), index_(index), log_(std::move(log)) {}
+  void gainControl(const Env&, Time now) override { log_->push_back({index_, true, now.count()}); }
+  void loseControl(const Env&, Time now) override { log_->push_back({index_, false, now.count()}); }
+
+ private:
+  std::int32_t index_;
+  std::shared_ptr<std::vector<LifecycleEvent>> log_;
+};
+
+/// A scheme's arbitrator, observed when `log` is given.
+template <template <typename, typename> class Scheme, typename Env, typename Cmd, typename... Args>
+std::shared_ptr<Scheme<Env, Cmd>> makeArbitrator(const std::shared_ptr<std::vector<LifecycleEvent>>& log, std::int32_t index,
+                                                 Args&&... args) {
+  if (log) return std::make_shared<ObservedArbitrator<Scheme, Env, Cmd>>(index, log, std::forward<Args>(args)...);
+  return std::make_shared<Scheme<Env, Cmd>>(std::forward<Args>(args)...);
+}
+
 /// Checks that `structure` describes a tree in pre-order with consistent parent and child
 /// links and valid scheme data. Throws std::invalid_argument naming the node and the problem.
 void validateStructure(const GraphStructure& structure);
 
 /// Builds a live graph from a structure. `makeBehavior(info, index)` creates each behavior;
 /// `estimatorFor(option info, index)` gives the cost estimator of each option of a cost
-/// arbitrator. Throws std::invalid_argument (validateStructure, or a factory's error).
+/// arbitrator. With `arbitratorLog`, every arbitrator logs its notifications there
+/// (ObservedArbitrator). Throws std::invalid_argument (validateStructure, or a factory's error).
 template <typename Env, typename Cmd>
 std::shared_ptr<Node<Env, Cmd>> buildFromStructure(
     const GraphStructure& structure,
     const std::function<std::shared_ptr<Behavior<Env, Cmd>>(const NodeInfo&, std::int32_t)>& makeBehavior,
-    const std::function<CostEstimator<Env, Cmd>(const NodeInfo&, std::int32_t)>& estimatorFor) {
+    const std::function<CostEstimator<Env, Cmd>(const NodeInfo&, std::int32_t)>& estimatorFor,
+    const std::shared_ptr<std::vector<LifecycleEvent>>& arbitratorLog = nullptr) {
   validateStructure(structure);
   std::vector<std::shared_ptr<Node<Env, Cmd>>> nodes(structure.size());
   // Children come after their parent in pre-order: build from the back, so each arbitrator's
@@ -150,19 +182,19 @@ std::shared_ptr<Node<Env, Cmd>> buildFromStructure(
         break;
       }
       case NodeKind::Priority: {
-        auto a = std::make_shared<PriorityArbitrator<Env, Cmd>>(info.name);
+        auto a = makeArbitrator<PriorityArbitrator, Env, Cmd>(arbitratorLog, index, info.name);
         for (auto c : info.children) a->addOption(nodes[static_cast<std::size_t>(c)], structure[static_cast<std::size_t>(c)].flags);
         nodes[r] = std::move(a);
         break;
       }
       case NodeKind::Sequence: {
-        auto a = std::make_shared<SequenceArbitrator<Env, Cmd>>(info.name);
+        auto a = makeArbitrator<SequenceArbitrator, Env, Cmd>(arbitratorLog, index, info.name);
         for (auto c : info.children) a->addOption(nodes[static_cast<std::size_t>(c)]);
         nodes[r] = std::move(a);
         break;
       }
       case NodeKind::Random: {
-        auto a = std::make_shared<RandomArbitrator<Env, Cmd>>(info.name, info.seed);
+        auto a = makeArbitrator<RandomArbitrator, Env, Cmd>(arbitratorLog, index, info.name, info.seed);
         for (auto c : info.children) {
           const auto& option = structure[static_cast<std::size_t>(c)];
           a->addOption(nodes[static_cast<std::size_t>(c)], option.weight, option.flags);
@@ -171,8 +203,8 @@ std::shared_ptr<Node<Env, Cmd>> buildFromStructure(
         break;
       }
       case NodeKind::Cost: {
-        auto a = std::make_shared<CostArbitrator<Env, Cmd>>(info.name, CostEstimator<Env, Cmd>{},
-                                                            CostSettings{info.hysteresis, Time{info.minDwell}});
+        auto a = makeArbitrator<CostArbitrator, Env, Cmd>(arbitratorLog, index, info.name, CostEstimator<Env, Cmd>{},
+                                                          CostSettings{info.hysteresis, Time{info.minDwell}});
         for (auto c : info.children) {
           const auto& option = structure[static_cast<std::size_t>(c)];
           auto estimator = estimatorFor(option, c);
@@ -188,6 +220,12 @@ std::shared_ptr<Node<Env, Cmd>> buildFromStructure(
 }
 
 using AbstractGraph = Graph<AbstractInputs, AbstractCommand>;
+
+/// The cost of an abstract command: the cost it carries, or an exception when its inputs say so (K2).
+inline double abstractCost(const AbstractCommand& c) {
+  if (c.costThrows) throw std::runtime_error("scripted fault in the cost estimator");
+  return c.cost;
+}
 
 /// The verifier of abstract graphs: accepts a command iff its inputs say so.
 inline Verifier<AbstractInputs, AbstractCommand> abstractVerifier() {
@@ -209,7 +247,7 @@ inline std::shared_ptr<Node<AbstractInputs, AbstractCommand>> buildAbstract(
         return std::make_shared<AbstractBehavior>(info.name, index, info.contracts, log);
       },
       [](const NodeInfo&, std::int32_t) -> CostEstimator<Env, Cmd> {
-        return [](const Env&, const Cmd& c, Time) { return c.cost; };
+        return [](const Env&, const Cmd& c, Time) { return abstractCost(c); };
       });
 }
 

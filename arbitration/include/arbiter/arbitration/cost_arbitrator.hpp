@@ -16,7 +16,7 @@ struct CostSettings {
 };
 
 template <typename Env, typename Cmd>
-class CostArbitrator final : public Arbitrator<Env, Cmd> {
+class CostArbitrator : public Arbitrator<Env, Cmd> {
  public:
   using Ptr = std::shared_ptr<CostArbitrator>;
 

@@ -612,6 +612,21 @@ class Graph {
     return fail<Traced>(i, Outcome::VerifierThrew, "the verifier threw on this command");  // V3
   }
 
+  // K1, K2: the estimate of option c's command. An estimator that throws fails the option; it is
+  // no call of the option's behavior, so no breach of its noThrow (C4). The text is kept.
+  template <bool Traced>
+  bool estimate(std::int32_t c, const Cmd& command, double& cost) noexcept {
+    try {
+      cost = (*slot(c).estimator)(*env_, command, now_);
+      return true;
+    } catch (const std::exception& e) {
+      if (auto* r = record<Traced>(c)) r->exception.assign(e.what());
+    } catch (...) {
+      if (auto* r = record<Traced>(c)) r->exception.assign("unknown exception (not derived from std::exception)");
+    }
+    return false;
+  }
+
   template <bool Traced>
   bool choose(std::int32_t i, std::int32_t option, Selection why) noexcept {
     auto& sl = slot(i);
@@ -686,7 +701,7 @@ class Graph {
       if (!applicable<Traced>(c) || !evaluate<Traced>(c)) continue;  // K1
       double cost = 0.0;
       const auto& command = *commands_[static_cast<std::size_t>(slot(c).leaf)];
-      if (!guarded<Traced>(c, [&] { cost = (*slot(c).estimator)(*env_, command, now_); })) {
+      if (!estimate<Traced>(c, command, cost)) {
         fail<Traced>(c, Outcome::CostFailed, "the cost estimator threw");  // K2
         continue;
       }

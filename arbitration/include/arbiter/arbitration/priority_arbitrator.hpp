@@ -7,7 +7,7 @@
 namespace arbiter::arbitration {
 
 template <typename Env, typename Cmd>
-class PriorityArbitrator final : public Arbitrator<Env, Cmd> {
+class PriorityArbitrator : public Arbitrator<Env, Cmd> {
  public:
   using Ptr = std::shared_ptr<PriorityArbitrator>;
 

@@ -9,7 +9,7 @@
 namespace arbiter::arbitration {
 
 template <typename Env, typename Cmd>
-class RandomArbitrator final : public Arbitrator<Env, Cmd> {
+class RandomArbitrator : public Arbitrator<Env, Cmd> {
  public:
   using Ptr = std::shared_ptr<RandomArbitrator>;
 

@@ -8,7 +8,7 @@
 namespace arbiter::arbitration {
 
 template <typename Env, typename Cmd>
-class SequenceArbitrator final : public Arbitrator<Env, Cmd> {
+class SequenceArbitrator : public Arbitrator<Env, Cmd> {
  public:
   using Ptr = std::shared_ptr<SequenceArbitrator>;
 

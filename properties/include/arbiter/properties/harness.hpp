@@ -29,8 +29,8 @@ struct TickRecord {
   std::int32_t leaf = -1;
   std::string reason;
   arb::DecisionTrace trace;
-  std::vector<arb::LifecycleEvent> events;  ///< notifications of behaviors in this tick, in order
-  std::vector<arb::CallCounts> calls;       ///< per node: calls into the behavior in this tick
+  std::vector<arb::LifecycleEvent> events;  ///< notifications of every node (behaviors and arbitrators) in this tick, in order
+  std::vector<arb::CallCounts> calls;       ///< per node: calls into the behavior, the verifier on its command and its option's estimator, in this tick
   std::vector<std::int32_t> pathAfter;      ///< Graph::activePath() after the tick
 };
 
@@ -57,12 +57,15 @@ class Harness {
  private:
   arb::GraphStructure structure_;
   std::shared_ptr<std::vector<arb::LifecycleEvent>> log_;
+  std::vector<arb::AbstractBehavior*> behaviors_;  // owned by the graph
+  std::shared_ptr<std::vector<arb::CallCounts>> counts_ = std::make_shared<std::vector<arb::CallCounts>>();  // verifier, estimators
   std::unique_ptr<arb::AbstractGraph> graph_;
 };
 
 struct RunOptions {
   std::optional<arb::GraphState> start;  ///< restored before the first tick
   double startTime = 0.0;                ///< time of the first tick; tick k at startTime + k
+  std::vector<double> times;             ///< when given, the time of each tick (may go back or repeat)
   HarnessOptions harness;
 };
 

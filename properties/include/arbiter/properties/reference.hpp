@@ -2,8 +2,9 @@
 // A reference model of docs/semantics.md over abstract graphs, written from the text alone and
 // independent of graph.hpp: the values of every condition in a tick (A1-A3), and a whole
 // reference tick (selection P1, Q2-Q4, R1-R3, K1-K4, state update G2, lifecycle L1-L3) that the
-// properties compare the kernel with. It computes values, not call orders: laziness (S2) is
-// checked separately, on the kernel's call counters.
+// properties compare the kernel with. It computes values, not call orders; which conditions S2
+// computes (a set, whatever the order) is derived by reading the conditions lazily, as the rules
+// read them, and compared with the kernel's trace.
 
 #include <cstdint>
 #include <vector>
@@ -47,6 +48,10 @@ struct ReferenceTick {
   std::vector<bool> evaluated;       ///< per node: evaluated in this tick (A6)
   std::vector<bool> accepted;        ///< per node: accepted (A6), for evaluated nodes
   std::vector<std::int32_t> selected;  ///< per arbitrator: the selected option, -1 none
+  std::vector<bool> invocationComputed;  ///< per node: S2 computes its invocation in this tick
+  std::vector<bool> commitmentComputed;  ///< per node: S2 computes its commitment (A2: only in control)
+  std::vector<bool> verified;            ///< per behavior: its command goes to the verifier (V1, V2)
+  std::vector<bool> costed;              ///< per option of a cost arbitrator: its estimator is called (K1)
   arb::GraphState after;
   /// Notifications in order (L1-L2), of every node; filter by kind to compare with the
   /// abstract behaviors' log.
