@@ -9,3 +9,4 @@ foreach(dir IN LISTS ARBITER_MODULES ITEMS tools)
 endforeach()
 
 add_subdirectory(downstream)
+add_subdirectory(fuzz)
