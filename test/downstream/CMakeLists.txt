@@ -1,8 +1,11 @@
 # Installs arbiter into a temporary prefix and builds a tiny downstream project against it with
-# find_package(arbiter), as a user would.
+# find_package(arbiter), as a user would. The downstream project gets this build's compiler and
+# linker flags: an installed library built with sanitizers (scripts/sanitize) links only with them.
 add_test(NAME downstream.find_package
   COMMAND ${CMAKE_COMMAND}
     -DARBITER_BINARY_DIR=${PROJECT_BINARY_DIR}
+    "-DDOWNSTREAM_CXX_FLAGS=${CMAKE_CXX_FLAGS}"
+    "-DDOWNSTREAM_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
     -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/project
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_downstream.cmake)
