@@ -5,6 +5,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
 #include <unistd.h>
 
 #include "arbiter/verification/format.hpp"
@@ -103,6 +107,30 @@ TEST(GraphFormat, MalformedFilesNameThePathAndTheProblem) {
       EXPECT_EQ(e.where(), c.where) << e.what();
       EXPECT_NE(e.problem().find(c.problem), std::string::npos) << e.what();
       EXPECT_EQ(e.file(), "g.json");
+    }
+  }
+}
+
+// Found by fuzzing (test/fuzz/regressions/traceJsonl): a number beyond the range of a double
+// made the JSON library throw its own out_of_range error past the readers.
+TEST(JsonReaders, NumberTooLargeForADoubleIsAFormatError) {
+  const std::string huge = "1e99999";
+  const std::vector<std::pair<std::string, std::function<void(const std::string&)>>> readers{
+      {R"({"format": "arbiter-graph", "version": 1, "root": {"name": "b", "kind": "behavior", "weight": )" + huge + "}}",
+       [](const std::string& t) { (void)ver::parseGraph(t, "g.json"); }},
+      {R"({"format": "arbiter-replay", "version": 1, "ticks": )" + huge + "}",
+       [](const std::string& t) { (void)ver::parseReplay(t, "r.json"); }},
+      {R"({"tick": 2, "time": 0.0, "nodes": )" + huge + "}", [](const std::string& t) { (void)ver::parseTraceLine(t, "t.jsonl", 1); }},
+  };
+  for (const auto& [text, read] : readers) {
+    SCOPED_TRACE(text);
+    try {
+      read(text);
+      ADD_FAILURE() << "no error";
+    } catch (const ver::FormatError& e) {
+      EXPECT_NE(e.problem().find("number out of range"), std::string::npos) << e.what();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "not a FormatError: " << e.what();
     }
   }
 }

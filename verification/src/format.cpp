@@ -187,6 +187,12 @@ Json parseJson(std::string_view text, const std::string& file) {
     if (cut != std::string::npos) what = what.substr(cut);
     throw FormatError(file, "", "not valid JSON at line " + std::to_string(line) + ", column " +
                                     std::to_string(column) + ": " + what);
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number beyond the range of a double (e.g. 1e99999): the library names the literal.
+    std::string what = e.what();
+    const auto cut = what.find("number overflow");
+    if (cut != std::string::npos) what = what.substr(cut);
+    throw FormatError(file, "", "not valid JSON: number out of range (" + what + ")");
   }
 }
 
