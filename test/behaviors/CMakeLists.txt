@@ -19,3 +19,7 @@ set_target_properties(behaviors_contract_tests PROPERTIES RUNTIME_OUTPUT_DIRECTO
 arbiter_warnings(behaviors_contract_tests)
 gtest_discover_tests(behaviors_contract_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "RC_PARAMS=${ARBITER_BEHAVIORS_RC_PARAMS}" LABELS properties)
+
+# The per-behavior time budget (a decorator over any behavior; kernel only, fake clock).
+arbiter_test(behaviors_time_budget_tests SOURCES time_budget_test.cpp LIBRARIES arbiter::arbitration)
+target_include_directories(behaviors_time_budget_tests PRIVATE ${PROJECT_SOURCE_DIR}/behaviors/include)
