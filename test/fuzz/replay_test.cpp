@@ -9,6 +9,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -58,6 +59,15 @@ std::string runOne(const Harness& harness, const std::string& input) {
 }
 
 class FuzzCorpus : public ::testing::TestWithParam<Harness> {};
+
+}  // namespace
+
+namespace arbiter::fuzz {
+// Test names and messages show the harness's name, not its bytes.
+void PrintTo(const Harness& harness, std::ostream* os) { *os << harness.name; }
+}  // namespace arbiter::fuzz
+
+namespace {
 
 TEST_P(FuzzCorpus, StoredRegressionsKeepTheReadersPromises) {
   const Harness& h = GetParam();

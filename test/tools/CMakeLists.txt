@@ -70,3 +70,20 @@ if(TARGET arbiter_behaviors AND TARGET arbiter_verification)
   add_test(NAME cli.export_driving_graph_full_verifies
     COMMAND sh -c "$<TARGET_FILE:arbiter> export --format json --graph full -o ${CMAKE_CURRENT_BINARY_DIR}/driving-full.json && cmp ${CMAKE_CURRENT_BINARY_DIR}/driving-full.json ${PROJECT_SOURCE_DIR}/examples/graphs/paper-automated-driving.json && $<TARGET_FILE:arbiter> verify ${CMAKE_CURRENT_BINARY_DIR}/driving-full.json | grep -q 'all invariants hold'")
 endif()
+
+# The fault-injection campaign (docs/reliability.md): a short run must keep I1 on every tick whose
+# contracts held, and must see ticks without a decision where a contract was breached on purpose
+# (so its counting of them is alive).
+if(TARGET arbiter_properties AND TARGET arbiter_behaviors)
+  arbiter_cli_test(campaign_random EXIT 0
+    OUTPUT "ticks: 20000 .*ticks without a decision, contracts kept: 0 .*a contract breached: [1-9][0-9]* of .*decisions neither verified nor trusted: 0 .*crashes \\(exceptions out of a tick\\): 0 .*missed: 0 .*campaign PASSED"
+    ARGS campaign --ticks 20000 --seed 7)
+  arbiter_cli_test(campaign_json EXIT 0 OUTPUT "\"crashes\": 0,.*\"passed\": true,.*\"ticksWithoutDecision\": 0,"
+    ARGS campaign --ticks 2000 --json)
+  arbiter_cli_test(campaign_hex_ticks EXIT 2 ERROR "--ticks: expected a whole number of ticks from 1 to 1000000000"
+    ARGS campaign --ticks 0x10)
+  arbiter_cli_test(campaign_rate_out_of_range EXIT 2 ERROR "--fault-rate: expected a probability from 0 to 1"
+    ARGS campaign --fault-rate 1.5)
+  arbiter_cli_test(campaign_full_needs_simulator EXIT 2 ERROR "needs the simulator"
+    ARGS campaign --graph full)
+endif()
