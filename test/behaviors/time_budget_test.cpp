@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <initializer_list>
 #include <memory>
 #include <string>
 
@@ -52,17 +53,27 @@ std::shared_ptr<arb::Behavior<Env, Cmd>> safeStop() {
       [](const Env&, arb::Time) { return 0; }, arb::Contracts::lastResort());
 }
 
+// priority(options..., SafeStop)
+std::unique_ptr<arb::Graph<Env, Cmd>> graphOf(std::initializer_list<std::shared_ptr<arb::Behavior<Env, Cmd>>> options) {
+  auto root = std::make_shared<arb::PriorityArbitrator<Env, Cmd>>("Root");
+  for (const auto& option : options) root->addOption(option);
+  root->addOption(safeStop());
+  return std::make_unique<arb::Graph<Env, Cmd>>(root);
+}
+
+const arb::NodeRecord& recordOf(const arb::Graph<Env, Cmd>& graph, const char* name) {
+  return graph.trace().nodes[static_cast<std::size_t>(graph.indexOf(name))];
+}
+
 TEST(TimeBudget, CommandOverrunFailsTheOptionAndTheNextOneIsTaken_S3_V1) {
   FakeClock clock;
   auto slow = withTimeBudget<Env, Cmd>(scripted("Slow", 1, clock, 60ms), 50ms, clock.clock());
   auto fast = withTimeBudget<Env, Cmd>(scripted("Fast", 2, clock, 10ms), 50ms, clock.clock());
-  auto root = std::make_shared<arb::PriorityArbitrator<Env, Cmd>>("Root");
-  root->addOption(slow).addOption(fast).addOption(safeStop());
-  arb::Graph<Env, Cmd> graph(root);
-  const auto decision = graph.tick(Env{}, arb::Time{0.0});
+  const auto graph = graphOf({slow, fast});
+  const auto decision = graph->tick(Env{}, arb::Time{0.0});
   ASSERT_TRUE(decision.decided());
   EXPECT_EQ(*decision.command, 2);
-  const auto& slowRecord = graph.trace().nodes[static_cast<std::size_t>(graph.indexOf("Slow"))];
+  const auto& slowRecord = recordOf(*graph, "Slow");
   EXPECT_EQ(slowRecord.outcome, arb::Outcome::CommandThrew);
   EXPECT_NE(slowRecord.exception.str().find("overran its time budget of 50"), std::string::npos)
       << slowRecord.exception.str();
@@ -74,11 +85,9 @@ TEST(TimeBudget, TheBudgetCoversAllCallsOfOneTickAndRestartsEachTick) {
   FakeClock clock;
   // 30 ms invocation + 30 ms command = 60 ms > 50 ms; each call alone is within the budget.
   auto slow = withTimeBudget<Env, Cmd>(scripted("Slow", 1, clock, 30ms, 30ms), 50ms, clock.clock());
-  auto root = std::make_shared<arb::PriorityArbitrator<Env, Cmd>>("Root");
-  root->addOption(slow).addOption(safeStop());
-  arb::Graph<Env, Cmd> graph(root);
+  const auto graph = graphOf({slow});
   for (int k = 0; k < 3; ++k) {
-    const auto decision = graph.tick(Env{}, arb::Time{static_cast<double>(k)});
+    const auto decision = graph->tick(Env{}, arb::Time{static_cast<double>(k)});
     ASSERT_TRUE(decision.decided()) << "tick " << k;
     EXPECT_EQ(*decision.command, 0) << "tick " << k;  // SafeStop, every tick
   }
@@ -88,24 +97,19 @@ TEST(TimeBudget, TheBudgetCoversAllCallsOfOneTickAndRestartsEachTick) {
 TEST(TimeBudget, AnInvocationOverrunCountsAsFalse_S3) {
   FakeClock clock;
   auto slow = withTimeBudget<Env, Cmd>(scripted("Slow", 1, clock, 0ms, 80ms), 50ms, clock.clock());
-  auto root = std::make_shared<arb::PriorityArbitrator<Env, Cmd>>("Root");
-  root->addOption(slow).addOption(safeStop());
-  arb::Graph<Env, Cmd> graph(root);
-  const auto decision = graph.tick(Env{}, arb::Time{0.0});
+  const auto graph = graphOf({slow});
+  const auto decision = graph->tick(Env{}, arb::Time{0.0});
   ASSERT_TRUE(decision.decided());
   EXPECT_EQ(*decision.command, 0);
-  const auto& record = graph.trace().nodes[static_cast<std::size_t>(graph.indexOf("Slow"))];
-  EXPECT_EQ(record.invocation, arb::Truth::False);
+  EXPECT_EQ(recordOf(*graph, "Slow").invocation, arb::Truth::False);
 }
 
 TEST(TimeBudget, WithinTheBudgetTheDecoratorIsTransparent) {
   FakeClock clock;
   auto ok = withTimeBudget<Env, Cmd>(scripted("Ok", 7, clock, 49ms), 50ms, clock.clock());
   EXPECT_EQ(ok->name(), "Ok");
-  auto root = std::make_shared<arb::PriorityArbitrator<Env, Cmd>>("Root");
-  root->addOption(ok).addOption(safeStop());
-  arb::Graph<Env, Cmd> graph(root);
-  const auto decision = graph.tick(Env{}, arb::Time{0.0});
+  const auto graph = graphOf({ok});
+  const auto decision = graph->tick(Env{}, arb::Time{0.0});
   ASSERT_TRUE(decision.decided());
   EXPECT_EQ(*decision.command, 7);
   EXPECT_EQ(ok->overruns(), 0u);
