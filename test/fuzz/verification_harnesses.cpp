@@ -69,8 +69,17 @@ void traceJsonl(std::string_view input) {
   }
   const std::string written = ver::writeTraceLine(trace);
   if (written.find('\n') != std::string::npos) throw HarnessFailure("trace: a written line contains a newline");
-  const auto again = reparse(written, "trace line", [](const std::string& t) { return ver::parseTraceLine(t); });
-  if (ver::writeTraceLine(again) != written) throw HarnessFailure("trace: write(parse(write(t))) differs from write(t)");
+  // The kernel's texts are bounded (reasons 95 bytes, exception texts 127) and cut when read, and
+  // invalid UTF-8 from a cut is written as U+FFFD (3 bytes), so one rewrite may change a cut
+  // text; rewriting must settle within three rounds.
+  std::string current = written;
+  for (int round = 1;; ++round) {
+    const auto again = reparse(current, "trace line", [](const std::string& t) { return ver::parseTraceLine(t); });
+    const std::string next = ver::writeTraceLine(again);
+    if (next == current) break;
+    if (round == 3) throw HarnessFailure("trace: rewriting a written line does not settle within 3 rounds");
+    current = next;
+  }
 }
 
 }  // namespace arbiter::fuzz

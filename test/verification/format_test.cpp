@@ -135,6 +135,22 @@ TEST(JsonReaders, NumberTooLargeForADoubleIsAFormatError) {
   }
 }
 
+// A replay file from a stranger names its graph file: "graphFile": "/dev/zero" must not make the
+// reader read forever, nor a directory read as an empty file.
+TEST(Readers, DevicesAndDirectoriesAreFormatErrors) {
+  for (const char* path : {"/dev/zero", "/"}) {
+    SCOPED_TRACE(path);
+    try {
+      (void)ver::readGraphFile(path);
+      ADD_FAILURE() << "no error";
+    } catch (const ver::FormatError& e) {
+      EXPECT_NE(e.problem().find("not a regular file"), std::string::npos) << e.what();
+    }
+  }
+  const std::string replay = R"({"format": "arbiter-replay", "version": 1, "graphFile": "/dev/zero", "ticks": []})";
+  EXPECT_THROW((void)ver::parseReplay(replay, "r.json"), ver::FormatError);
+}
+
 TEST(GraphFormat, UnreadableFileIsAFormatError) {
   EXPECT_THROW((void)ver::readGraphFile("/nonexistent/graph.json"), ver::FormatError);
 }
@@ -211,6 +227,30 @@ namespace {
 
 // The JSON Schema accepts every example graph and rejects a wrong kind (checked with Python's
 // jsonschema when present; one interpreter for all files).
+// Found by fuzzing (test/fuzz/regressions/traceJsonl/crash-6cb226c2...): the kernel's bounded
+// texts cut a long message after a fixed number of bytes, which can split a UTF-8 character
+// (a behavior's exception "Straße gesperrt ..."), and the JSON writer then threw on the invalid
+// byte. A trace line must be written whatever bytes a behavior's message holds.
+TEST(TraceFormat, TextsCutInsideAUtf8CharacterStillWriteAValidLine) {
+  arb::DecisionTrace trace;
+  trace.nodes.resize(2);
+  // The exception text keeps 127 bytes and marks the cut with "..." over the last three: over
+  // the offsets tried, the cut lands inside a two-byte character.
+  for (std::size_t pad = 118; pad < 127; ++pad) {
+    SCOPED_TRACE(pad);
+    trace.nodes[0].exception.assign(std::string(pad, 'a') + "Straße gesperrt, Umleitung über die Südtangente");
+    trace.nodes[1].reason.assign(std::string(pad - 30, 'b') + "\xc3");  // a lone lead byte
+    trace.summary.assign(std::string(90, 'c') + "\xe2\x82");           // a cut three-byte character
+    std::string line;
+    ASSERT_NO_THROW(line = ver::writeTraceLine(trace));
+    // Invalid bytes become U+FFFD (3 bytes), which the bounded texts may cut again when read:
+    // the second rewrite is the fixed point.
+    const std::string second = ver::writeTraceLine(ver::parseTraceLine(line));
+    EXPECT_EQ(ver::writeTraceLine(ver::parseTraceLine(second)), second);
+    EXPECT_NE(line.find("\xef\xbf\xbd"), std::string::npos);  // U+FFFD marks the cut character
+  }
+}
+
 TEST(GraphFormat, ExampleGraphsValidateAgainstTheSchema) {
   const std::string probe = "python3 -c 'import jsonschema' > /dev/null 2>&1";
   if (std::system(probe.c_str()) != 0) GTEST_SKIP() << "python3 with jsonschema is not installed";

@@ -5,9 +5,11 @@
 
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <system_error>
 #include <utility>
 
 #include <nlohmann/json.hpp>
@@ -166,6 +168,13 @@ class At {
   std::string path_;
   const std::string& file_;
 };
+
+// Texts written into the files come from behaviors (names, reasons, exception messages) and may
+// hold any bytes; the kernel's bounded texts may also cut a UTF-8 character. Invalid UTF-8 is
+// written as U+FFFD instead of making the writer throw.
+std::string dumpJson(const Json& json, int indent) {
+  return json.dump(indent, ' ', false, Json::error_handler_t::replace);
+}
 
 Json parseJson(std::string_view text, const std::string& file) {
   try {
@@ -506,6 +515,13 @@ FormatError::FormatError(std::string file, std::string where, std::string proble
       problem_(std::move(problem)) {}
 
 std::string readText(const std::filesystem::path& path) {
+  // Regular files and pipes only: a device such as /dev/zero (which a replay file may name as its
+  // graph file) would be read forever, and a directory opens as an empty file.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && status.type() != std::filesystem::file_type::regular && status.type() != std::filesystem::file_type::fifo) {
+    throw FormatError(path.string(), "", "not a regular file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FormatError(path.string(), "", "cannot open the file");
   std::ostringstream text;
@@ -515,7 +531,7 @@ std::string readText(const std::filesystem::path& path) {
 
 std::string writeGraph(const arb::GraphStructure& structure) {
   if (structure.empty()) throw std::invalid_argument("writeGraph: empty structure");
-  return graphDocument(structure).dump(2) + "\n";
+  return dumpJson(graphDocument(structure), 2) + "\n";
 }
 
 arb::GraphStructure parseGraph(std::string_view text, const std::string& file) {
@@ -555,7 +571,7 @@ std::string writeReplay(const ReplayFile& replay) {
     ticks.push_back(j);
   }
   doc["ticks"] = ticks;
-  return doc.dump(2) + "\n";
+  return dumpJson(doc, 2) + "\n";
 }
 
 ReplayFile parseReplay(std::string_view text, const std::string& file, const std::filesystem::path& baseDir) {
@@ -605,7 +621,7 @@ std::string writeTraceLine(const arb::DecisionTrace& trace) {
   Json nodes = Json::array();
   for (const auto& r : trace.nodes) nodes.push_back(writeRecord(r));
   j["nodes"] = nodes;
-  return j.dump();
+  return dumpJson(j, -1);
 }
 
 arb::DecisionTrace parseTraceLine(std::string_view text, const std::string& file, std::size_t line) {
