@@ -33,6 +33,34 @@ bool properlyCross(const CgalPoint& a, const CgalPoint& b, const CgalPoint& c, c
          o4 != CGAL::COLLINEAR && o1 != o2 && o3 != o4;
 }
 
+/// Which side of the ring through vertex(0..n-1) q lies on: even-odd crossing number with exact
+/// orientation predicates, a point on an edge on the boundary. Unlike Polygon_2::bounded_side it
+/// has no precondition that the ring is simple: real maps have lanelets whose outline touches or
+/// crosses itself, and CGAL checks that precondition (and throws) in builds without NDEBUG.
+template <typename Vertex>
+CGAL::Bounded_side ringSide(std::size_t n, Vertex vertex, const CgalPoint& q) {
+  if (n < 3) return CGAL::ON_UNBOUNDED_SIDE;
+  bool in = false;
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    const CgalPoint a = vertex(i);
+    const CgalPoint b = vertex(j);
+    if (CGAL::orientation(a, b, q) == CGAL::COLLINEAR && CGAL::collinear_are_ordered_along_line(a, q, b)) {
+      return CGAL::ON_BOUNDARY;
+    }
+    // Crossing number with a ray to +x; half-open in y so that vertices count once.
+    if ((a.y() > q.y()) != (b.y() > q.y())) {
+      // q is left of the upward edge (or right of the downward one): the ray crosses it.
+      const auto side = a.y() < b.y() ? CGAL::orientation(a, b, q) : CGAL::orientation(b, a, q);
+      if (side == CGAL::LEFT_TURN) in = !in;
+    }
+  }
+  return in ? CGAL::ON_BOUNDED_SIDE : CGAL::ON_UNBOUNDED_SIDE;
+}
+
+CGAL::Bounded_side sideOf(const Polygon& polygon, Point2 p) {
+  return ringSide(polygon.size(), [&](std::size_t i) { return polygon[i]; }, toCgal(p));
+}
+
 struct Entry {
   Id id = 0;
   const Lanelet* lanelet = nullptr;
@@ -101,7 +129,7 @@ struct LaneletLocator::Impl {
 
   static bool inside(const Entry& e, Point2 p) {
     if (!e.box.contains(p)) return false;
-    return e.polygon.bounded_side(toCgal(p)) != CGAL::ON_UNBOUNDED_SIDE;
+    return sideOf(e.polygon, p) != CGAL::ON_UNBOUNDED_SIDE;
   }
 
   /// Calls f for every drivable directed lanelet under the pose within maxHeadingError.
@@ -182,11 +210,11 @@ std::vector<Id> LaneletLocator::areasContaining(Point2 p) const {
   for (const AreaEntry& a : impl_->areas) {
     if (!a.box.contains(p)) continue;
     auto in = [&](const Polygon& poly) {
-      return poly.size() >= 3 && poly.bounded_side(toCgal(p)) != CGAL::ON_UNBOUNDED_SIDE;
+      return sideOf(poly, p) != CGAL::ON_UNBOUNDED_SIDE;
     };
     const bool inOuter = std::any_of(a.outer.begin(), a.outer.end(), in);
     const bool inHole = std::any_of(a.inner.begin(), a.inner.end(), [&](const Polygon& poly) {
-      return poly.size() >= 3 && poly.bounded_side(toCgal(p)) == CGAL::ON_BOUNDED_SIDE;
+      return sideOf(poly, p) == CGAL::ON_BOUNDED_SIDE;
     });
     if (inOuter && !inHole) ids.push_back(a.area->id);
   }
@@ -305,23 +333,7 @@ bool isSimplePolygon(std::span<const Point2> ring) {
 }
 
 bool polygonContains(std::span<const Point2> ring, Point2 p) {
-  const std::size_t n = ring.size();
-  if (n < 3) return false;
-  const CgalPoint q = toCgal(p);
-  bool in = false;
-  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-    const CgalPoint a = toCgal(ring[i]);
-    const CgalPoint b = toCgal(ring[j]);
-    // On an edge (exactly): inside.
-    if (CGAL::orientation(a, b, q) == CGAL::COLLINEAR && CGAL::collinear_are_ordered_along_line(a, q, b)) return true;
-    // Crossing number with a ray to +x; half-open in y so that vertices count once.
-    if ((a.y() > q.y()) != (b.y() > q.y())) {
-      // q is left of the upward edge (or right of the downward one): the ray crosses it.
-      const auto side = a.y() < b.y() ? CGAL::orientation(a, b, q) : CGAL::orientation(b, a, q);
-      if (side == CGAL::LEFT_TURN) in = !in;
-    }
-  }
-  return in;
+  return ringSide(ring.size(), [&](std::size_t i) { return toCgal(ring[i]); }, toCgal(p)) != CGAL::ON_UNBOUNDED_SIDE;
 }
 
 bool polygonContainsPolyline(std::span<const Point2> ring, std::span<const Point2> line) {
