@@ -370,7 +370,8 @@ class Campaign {
     const bool trusted = s[leaf].contracts.trusted;
     const bool failedCommand = p.fault == FaultKind::CommandThrows || p.fault == FaultKind::BudgetOverrun;
     const bool verified = trusted || (p.base.accepted && p.fault != FaultKind::VerifierThrows);
-    if (!breached && (failedCommand || !verified)) {
+    const bool ownCommand = d.command->leaf == d.leaf;  // the command handed out is the leaf's own
+    if (!breached && (failedCommand || !verified || !ownCommand)) {
       ++report_.unverified;
       note(g, k, "decision of " + s[leaf].name + " is neither verified nor trusted (or its command failed)", s);
     }
