@@ -6,9 +6,11 @@
 #include <array>
 #include <deque>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <system_error>
 #include <utility>
 
 #include <nlohmann/json.hpp>
@@ -319,6 +321,13 @@ Json parseJson(std::string_view text, const std::string& file) {
 /// documents less deep than the cap.
 constexpr std::size_t kIndentCap = 100;
 
+// Texts written into the files come from behaviors (names, reasons, exception messages) and may
+// hold any bytes; the kernel's bounded texts may also cut a UTF-8 character. Invalid UTF-8 is
+// written as U+FFFD instead of making the writer throw.
+std::string dumpJson(const Json& json, int indent) {
+  return json.dump(indent, ' ', false, Json::error_handler_t::replace);
+}
+
 std::string pretty(const Json& root) {
   std::string out;
   struct Frame {
@@ -335,7 +344,7 @@ std::string pretty(const Json& root) {
       out += j.is_object() ? "{\n" : "[\n";
       stack.push_back({&j, j.cbegin(), depth + 1, true});
     } else {
-      out += j.dump();
+      out += j.dump(-1, ' ', false, Json::error_handler_t::replace);
     }
   };
   value(root, 0);
@@ -352,7 +361,7 @@ std::string pretty(const Json& root) {
     f.first = false;
     indent(f.depth);
     const auto it = f.next++;
-    if (f.container->is_object()) out += Json(it.key()).dump() + ": ";
+    if (f.container->is_object()) out += Json(it.key()).dump(-1, ' ', false, Json::error_handler_t::replace) + ": ";
     value(*it, f.depth);  // may push: `f` is not used after this
   }
   return out;
@@ -707,6 +716,12 @@ FormatError::FormatError(std::string file, std::string where, std::string proble
 std::string readText(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw FormatError(path.string(), "", "is a directory, not a file");
+  // Regular files and pipes only: a device such as /dev/zero (which a replay file may name as its
+  // graph file) would be read forever.
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && status.type() != std::filesystem::file_type::regular && status.type() != std::filesystem::file_type::fifo) {
+    throw FormatError(path.string(), "", "not a regular file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FormatError(path.string(), "", "cannot open the file");
   std::ostringstream text;
@@ -844,7 +859,7 @@ std::string writeTraceLine(const arb::DecisionTrace& trace) {
   Json nodes = Json::array();
   for (const auto& r : trace.nodes) nodes.push_back(writeRecord(r));
   j["nodes"] = nodes;
-  return j.dump();
+  return dumpJson(j, -1);
 }
 
 arb::DecisionTrace parseTraceLine(std::string_view text, const std::string& file, std::size_t line) {
