@@ -20,6 +20,7 @@ include(CMakePackageConfigHelpers)
 # with GCC 12 (test/downstream builds Release with it on).
 option(ARBITER_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(ARBITER_BUILD_BENCHMARKS "Build the Google Benchmark suites in bench/" ON)
+option(ARBITER_BUILD_PYTHON "Build the Python bindings when python3-dev and pybind11-dev are found" ON)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
@@ -49,6 +50,9 @@ endforeach()
 
 add_subdirectory(tools)
 add_subdirectory(examples)
+if(ARBITER_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(BUILD_TESTING)
   add_subdirectory(test)
