@@ -12,3 +12,15 @@ else()
   add_test(NAME python.pytest COMMAND ${CMAKE_COMMAND} -E echo "python3-pytest is not installed: the Python tests are skipped")
   set_tests_properties(python.pytest PROPERTIES SKIP_REGULAR_EXPRESSION "are skipped")
 endif()
+
+# `cmake --install` puts the package where Debian's python3 finds it (as test/downstream checks
+# find_package for the C++ libraries).
+add_test(NAME python.install
+  COMMAND ${CMAKE_COMMAND}
+    -DARBITER_BINARY_DIR=${PROJECT_BINARY_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-work
+    -DPREFIX=${CMAKE_INSTALL_PREFIX}
+    -DPYTHON_DIR=${ARBITER_PYTHON_INSTALL_DIR}
+    -DPYTHON=${Python3_EXECUTABLE}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_install.cmake)
+set_tests_properties(python.install PROPERTIES TIMEOUT 300)
