@@ -2,7 +2,8 @@
 
 The kernel (behaviors as Python classes, the four arbitrators, ``Graph.tick``), the checkers
 (``describe``, ``lint``, ``verify``, ``properties``, ``report``), and maps and geometry
-(``load_map``, routes, corridors, ``check_collision``). See docs/python.md for a tutorial.
+(``load_map``, routes, corridors, ``check_collision``), and the real automated-driving graph with
+options written in Python (``DrivingStack``, ``DrivingOption``). See docs/python.md for a tutorial.
 """
 
 from __future__ import annotations
@@ -26,6 +27,14 @@ from ._arbiter import (  # noqa: F401  (the public surface)
     Corridor,
     CostArbitrator,
     Decision,
+    DrivingCommand,
+    DrivingDecision,
+    DrivingEnvironment,
+    DrivingGraph,
+    DrivingMap,
+    DrivingNode,
+    DrivingOption,
+    DrivingStack,
     FormatError,
     Graph,
     Lanelet,
@@ -44,16 +53,18 @@ from ._arbiter import (  # noqa: F401  (the public surface)
     describe,
     lint,
     load_graph,
+    load_driving_map,
     load_map,
     parse_graph,
 )
 
 __all__ = [
     "AbstractGraph", "AbstractInputs", "Arbitrator", "Behavior", "CheckFailed", "Contracts", "Corridor",
-    "CostArbitrator", "Decision", "FormatError", "Graph", "Lanelet", "LeafInputs", "Map", "MapLoadError", "Node",
+    "CostArbitrator", "Decision", "DrivingCommand", "DrivingDecision", "DrivingEnvironment", "DrivingGraph",
+    "DrivingMap", "DrivingNode", "DrivingOption", "DrivingStack", "FormatError", "Graph", "Lanelet", "LeafInputs", "Map", "MapLoadError", "Node",
     "PredictedObject", "PriorityArbitrator", "PropertyResult", "PropertiesResult", "RandomArbitrator", "Report",
     "Route", "SequenceArbitrator", "Structure", "Verdict", "VerifyResult", "build_graph", "check_collision", "describe", "lint",
-    "load_graph", "load_map", "parse_graph", "properties", "report", "verify",
+    "load_driving_map", "load_graph", "load_map", "parse_graph", "properties", "report", "verify",
 ]
 
 

@@ -194,6 +194,7 @@ std::string faultName(arb::Fault f) {
 arb::GraphStructure structureOf(const py::handle& graph) {
   if (py::isinstance<PyStructure>(graph)) return graph.cast<const PyStructure&>().nodes;
   if (auto live = structureOfLiveGraph(graph)) return *live;
+  if (auto driving = structureOfDrivingGraph(graph)) return *driving;
   if (py::isinstance<PyAbstractGraph>(graph)) return graph.cast<const PyAbstractGraph&>().structure();
   const py::object os = py::module_::import("os");
   if (py::isinstance<py::str>(graph) || py::isinstance(graph, os.attr("PathLike"))) {

@@ -51,11 +51,15 @@ arb::GraphStructure structureOf(const py::handle& graph);
 /// The structure of a Graph or a node built in Python; nullopt for anything else.
 std::optional<arb::GraphStructure> structureOfLiveGraph(const py::handle& h);
 
+/// The structure of a DrivingStack or DrivingGraph; nullopt for anything else.
+std::optional<arb::GraphStructure> structureOfDrivingGraph(const py::handle& h);
+
 /// The Python exception types of the module (set in module.cpp).
 py::object formatErrorType();
 
 void bindKernel(py::module_& m);
 void bindCheckers(py::module_& m);
 void bindMaps(py::module_& m);
+void bindDriving(py::module_& m);
 
 }  // namespace arbiter::python

@@ -44,4 +44,5 @@ PYBIND11_MODULE(_arbiter, m) {
   ap::bindKernel(m);
   ap::bindCheckers(m);
   ap::bindMaps(m);
+  ap::bindDriving(m);
 }
