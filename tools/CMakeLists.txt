@@ -18,3 +18,6 @@ install(TARGETS arbiter RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # Subcommands that print JSON (map info, reports) use nlohmann-json directly.
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(arbiter PRIVATE nlohmann_json::nlohmann_json)
+
+# The page of `arbiter view` (tools/view: node + esbuild; docs/viewer.md).
+add_subdirectory(view)

@@ -1,0 +1,73 @@
+// Speed, acceleration and expected damage over time (uPlot), the selected tick marked by a line.
+import uPlot from 'uplot';
+import { series } from './model.js';
+
+function marker(getTime) {
+  return {
+    hooks: {
+      draw: [(u) => {
+        const t = getTime();
+        if (t === null) return;
+        const x = Math.round(u.valToPos(t, 'x', true));
+        const ctx = u.ctx;
+        ctx.save();
+        ctx.strokeStyle = '#d62728';
+        ctx.lineWidth = 2;
+        ctx.beginPath();
+        ctx.moveTo(x, u.bbox.top);
+        ctx.lineTo(x, u.bbox.top + u.bbox.height);
+        ctx.stroke();
+        ctx.restore();
+      }],
+    },
+  };
+}
+
+export class Charts {
+  constructor(container, ticks, onPick) {
+    this.selected = null;
+    this.plots = [];
+    const s = series(ticks);
+    const width = Math.max(300, container.clientWidth - 10);
+    const pick = (u) => {
+      u.over.addEventListener('click', () => {
+        const idx = u.cursor.idx;
+        if (idx !== null && idx !== undefined) onPick(idx);
+      });
+    };
+    const add = (id, title, data, names, colors) => {
+      const div = document.createElement('div');
+      div.className = 'chart';
+      div.id = id;
+      container.appendChild(div);
+      const opts = {
+        title,
+        width,
+        height: 150,
+        plugins: [marker(() => this.selected)],
+        scales: { x: { time: false } },
+        series: [{ label: 't (s)' }, ...names.map((n, k) => ({ label: n, stroke: colors[k % colors.length], width: 1.5 }))],
+        axes: [{ label: 't (s)' }, {}],
+      };
+      const plot = new uPlot(opts, data, div);
+      pick(plot);
+      this.plots.push(plot);
+    };
+    add('chart-speed', 'speed (m/s) and acceleration (m/s\u00b2)', [s.time, s.speed, s.acceleration],
+      ['speed m/s', 'acceleration m/s\u00b2'], ['#1f77b4', '#ff7f0e']);
+    if (s.damageKeys.length > 0) {
+      add('chart-damage', 'expected damage', [s.time, ...s.damage], s.damageKeys, ['#d62728', '#9467bd', '#8c564b', '#2ca02c']);
+    } else {
+      const note = document.createElement('p');
+      note.className = 'note';
+      note.id = 'chart-damage-none';
+      note.textContent = 'No expected-damage values in this trace.';
+      container.appendChild(note);
+    }
+  }
+
+  show(time) {
+    this.selected = time;
+    for (const p of this.plots) p.redraw(false, false);
+  }
+}
