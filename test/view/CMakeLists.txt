@@ -50,8 +50,9 @@ arbiter_cli_test(view_unknown_graph EXIT 2 ERROR "unknown graph kind \"tiny\""
 
 set(pages ${CMAKE_CURRENT_BINARY_DIR}/pages)
 add_test(NAME view.pages COMMAND sh -c
-  "set -e; rm -rf '${pages}'; mkdir -p '${pages}'; cp -r '${out}/drive' '${out}/batch' '${out}/large' '${pages}/'; \
+  "set -e; rm -rf '${pages}'; mkdir -p '${pages}'; cp -r '${out}/drive' '${out}/full' '${out}/batch' '${out}/large' '${pages}/'; \
    $<TARGET_FILE:arbiter> view '${pages}/drive' | grep -q 'drive/view.html'; \
+   $<TARGET_FILE:arbiter> view '${pages}/full' | grep -q 'full/view.html'; \
    $<TARGET_FILE:arbiter> view '${pages}/batch' | grep -q 'batch/index.html'; \
    test -s '${pages}/batch/east/view.html'; test -s '${pages}/batch/west/view.html'; \
    $<TARGET_FILE:arbiter> view '${pages}/large/trace.jsonl' --out '${pages}/large/view.html'; \

@@ -3,6 +3,7 @@
 //       experiment graph (behaviors::makeStack) ticked every 0.25 s from PAPER.md's point E,
 //       the ego moved along the trajectory of each tick's decision (a kinematic playback, not
 //       the simulator), one car ahead with a constant-velocity prediction;
+//   OUT/full/trace.jsonl + summary.json    the same with the full graph behind a slow car;
 //   OUT/batch/{east,west}/trace.jsonl      two shorter drives, as a CommonRoad batch lays them out;
 //   OUT/large/graph.json + trace.jsonl     a 2,002-node abstract graph over 40 ticks of seeded
 //       random inputs, with a noThrow contract breached at tick 20.
@@ -72,6 +73,7 @@ struct DriveSpec {
   int ticks = 0;
   double carAhead = 60.0;    ///< m along the start heading
   double carLateral = -3.5;  ///< m to the left (negative: right)
+  beh::GraphKind graph = beh::GraphKind::Experiment;
 };
 
 void writeDrive(const fs::path& dir, const sim::Town& town, const std::shared_ptr<const beh::DrivingMap>& map,
@@ -79,7 +81,7 @@ void writeDrive(const fs::path& dir, const sim::Town& town, const std::shared_pt
   fs::create_directories(dir);
   const auto route = sim::townRoute(map->routing(), town.info.experiment);
   if (!route) throw std::runtime_error("the town's experiment route has no route");
-  auto stack = beh::makeStack(beh::GraphKind::Experiment);
+  auto stack = beh::makeStack(spec.graph);
   auto graph = stack.graph();
 
   Json header;
@@ -87,7 +89,7 @@ void writeDrive(const fs::path& dir, const sim::Town& town, const std::shared_pt
   header["version"] = 1;
   header["map"] = "town";
   header["origin"] = {town.info.origin.lat, town.info.origin.lon};
-  header["graph"] = "experiment";
+  header["graph"] = spec.graph == beh::GraphKind::Full ? "full" : "experiment";
   Json via = Json::array();
   for (const auto id : town.info.experiment.via) via.push_back({id, false});
   header["via"] = via;
@@ -263,6 +265,7 @@ int main(int argc, char** argv) {
   writeDrive(outDir / "drive", town, map, {beforeE, 6.0, 48, 400.0, -3.5});
   writeDrive(outDir / "batch" / "east", town, map, {e, 4.67, 8});
   writeDrive(outDir / "batch" / "west", town, map, {beforeE, 6.0, 8});
+  writeDrive(outDir / "full", town, map, {beforeE, 6.0, 48, 45.0, 0.0, beh::GraphKind::Full});
   writeLarge(outDir / "large");
   std::cout << "wrote " << outDir.string() << '\n';
   return 0;

@@ -43,11 +43,12 @@ export class Charts {
       const opts = {
         title,
         width,
-        height: 150,
+        height: 190,
+        legend: { live: false },
         plugins: [marker(() => this.selected)],
         scales: { x: { time: false } },
         series: [{ label: 't (s)' }, ...names.map((n, k) => ({ label: n, stroke: colors[k % colors.length], width: 1.5 }))],
-        axes: [{ label: 't (s)' }, {}],
+        axes: [{ label: 't (s)' }, { size: 46 }],
       };
       const plot = new uPlot(opts, data, div);
       pick(plot);

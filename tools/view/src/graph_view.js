@@ -5,9 +5,9 @@ import { hierarchy, tree } from 'd3-hierarchy';
 import { truthText, costText, recordText, initiallyExpanded, search } from './model.js';
 
 const SVG = 'http://www.w3.org/2000/svg';
-const NODE_W = 210;
+const NODE_W = 236;
 const NODE_H = 34;
-const GAP_X = 44;
+const GAP_X = 36;
 const GAP_Y = 8;
 
 function el(name, attrs = {}, parent = null) {

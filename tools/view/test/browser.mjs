@@ -125,7 +125,7 @@ await check('scrubbing to a tick shows that tick\'s active path and conditions',
       assert.equal(s.inv, r.invocation, `tick ${i} node ${driveNames[s.index]}: invocation`);
       assert.equal(s.com, r.commitment, `tick ${i} node ${driveNames[s.index]}: commitment`);
       assert.equal(s.outcome, r.outcome, `tick ${i} node ${driveNames[s.index]}: outcome`);
-      if (r.cost !== undefined) assert.match(s.status, new RegExp(r.cost.toFixed(2).replace('.', '\\.')), 'cost shown');
+      if (typeof r.cost === 'number') assert.ok(s.status.includes(r.cost.toFixed(2)), `tick ${i} node ${driveNames[s.index]}: cost shown in "${s.status}"`);
     }
     const label = await page.$eval('#tick-label', (e) => e.textContent);
     const leaf = leafOf(d);
@@ -308,6 +308,26 @@ if (arbiter) {
     }
   });
 }
+
+// The pictures of docs/viewer.md (looked at by a person; the checks above are structural).
+await check('the pictures for docs/viewer.md are taken', async () => {
+  const shots = [
+    ['full', 'viewer-drive.png', (ts, names) => ts.findIndex((d) => leafOf(d) === names.indexOf('ChangeLaneLeft'))],
+    ['drive', 'viewer-safestop.png', (ts, names) => ts.findIndex((d) => leafOf(d) === names.indexOf('SafeStop'))],
+  ];
+  mkdirSync(shotDir, { recursive: true });
+  for (const [dir, file, pick] of shots) {
+    const trace = readTicks(path.join(pagesDir, dir, 'trace.jsonl'));
+    const { page } = await open(`file://${path.resolve(pagesDir, dir, 'view.html')}`, { width: 1400, height: 900 });
+    await scrub(page, Math.max(0, pick(trace.decisions, trace.header.nodes)));
+    await page.screenshot({ path: path.join(shotDir, file) });
+    await page.close();
+  }
+  const { page } = await open(largePage, { width: 1400, height: 900 });
+  await page.click('#jump-breach');
+  await page.screenshot({ path: path.join(shotDir, 'viewer-large.png') });
+  await page.close();
+});
 
 await browser.close();
 if (failures.length > 0) {
