@@ -382,20 +382,18 @@ void writeFile(const fs::path& path, const std::string& text) {
 }
 
 std::string indexHtml(const fs::path& batch, const std::vector<std::pair<std::string, Json>>& pages) {
+  // "BATCH/" has an empty filename: name it after its last folder.
+  const std::string title = batch.filename().empty() ? batch.parent_path().filename().string() : batch.filename().string();
   std::ostringstream html;
   html << "<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>arbiter view: "
-       << htmlEscape(batch.filename().string()) << "</title>\n<style>body{font:14px sans-serif;margin:2em}"
+       << htmlEscape(title) << "</title>\n<style>body{font:14px sans-serif;margin:2em}"
        << "td,th{padding:2px 10px;text-align:left}</style>\n</head>\n<body>\n<h1>"
-       << htmlEscape(batch.filename().string()) << "</h1>\n<table id=\"runs\">\n<tr><th>run</th><th>ticks</th>"
-       << "<th>last behavior</th><th>summary</th></tr>\n";
+       << htmlEscape(title) << "</h1>\n<table id=\"runs\">\n<tr><th>run</th><th>ticks</th>"
+       << "<th>last decision</th><th>summary.json</th></tr>\n";
   for (const auto& [name, data] : pages) {
     const auto& ticks = data["ticks"];
-    std::string last = "-";
-    const auto& decision = ticks.back()["decision"];
-    const auto leaf = decision.value("selectedLeaf", -1);
-    std::string summary = decision.value("summary", "");
-    if (data["summary"].is_object()) summary = data["summary"].dump();
-    if (leaf >= 0) last = decision.value("summary", "");
+    const std::string last = ticks.back()["decision"].value("summary", "");
+    const std::string summary = data["summary"].is_object() ? data["summary"].dump() : "-";
     html << "<tr><td><a href=\"" << htmlEscape(name) << "/view.html\">" << htmlEscape(name) << "</a></td><td>"
          << ticks.size() << "</td><td>" << htmlEscape(last) << "</td><td>" << htmlEscape(summary) << "</td></tr>\n";
   }

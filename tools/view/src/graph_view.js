@@ -91,7 +91,9 @@ export class GraphView {
     if (!g) return;
     const x = Number(g.dataset.x);
     const y = Number(g.dataset.y);
-    this.scroller.scrollTo({ left: Math.max(0, x - 40), top: Math.max(0, y - this.scroller.clientHeight / 2) });
+    // As much of the path to it as fits: its right edge in view, the root side first.
+    const s = this.scroller;
+    s.scrollTo({ left: Math.max(0, x + NODE_W + 20 - s.clientWidth), top: Math.max(0, y - s.clientHeight / 2) });
   }
 
   /** Shows the decision of one tick; on the first call it also decides what starts expanded. */
