@@ -89,6 +89,37 @@ struct PreviousSolution {
 
 }  // namespace
 
+namespace {
+
+/// Moves the start laterally so that its covering circles clear both bounds by 1 cm, now and
+/// after one step of coasting (see PlannerOptions::maxStartProjection); leaves it where it is
+/// when that needs more than `limit` or the corridor is too narrow for both sides.
+void projectStartInside(const detail::ReferenceGrid& grid, detail::NlpSetup& setup, double limit) {
+  if (!(limit > 0.0)) return;
+  auto& st = setup.start;
+  const double dt = setup.options.stepTime;
+  const double r = setup.circleRadius + 0.01;
+  double right = -1e300, left = 1e300;  // the shift must lie in [right, left]
+  for (int step = 0; step < 2; ++step) {
+    const double t = step * dt;
+    const double s = st.s + st.v * t + 0.5 * st.a * t * t;
+    const double d = st.d + st.dd * t + 0.5 * st.ddd * t * t;
+    const double dd = st.dd + st.ddd * t;
+    const double th = step == 0 ? st.theta : (st.v > 1e-3 ? dd / st.v : st.theta);
+    const double kappa = grid.curvature().value(s);
+    for (const double l : setup.circleOffsets) {
+      const double lateral = d + l * th - 0.5 * kappa * l * l;
+      left = std::min(left, grid.left().value(s + l) - r - lateral);
+      right = std::max(right, grid.right().value(s + l) + r - lateral);
+    }
+  }
+  if (right > left) return;  // too narrow either way: the solver reports it
+  const double shift = std::clamp(0.0, right, left);
+  if (shift != 0.0 && std::abs(shift) <= limit) st.d += shift;
+}
+
+}  // namespace
+
 struct CorridorPlanner::Impl {
   VehicleParameters vehicle;
   PlannerOptions options;
@@ -265,6 +296,7 @@ struct CorridorPlanner::Impl {
       setup.circleOffsets.push_back(-halfLength + segment * (c + 0.5));
     }
     setup.circleRadius = std::hypot(0.5 * segment, 0.5 * vehicle.width) + options.footprintMargin;
+    projectStartInside(*grid, setup, options.maxStartProjection);
 
     // Stop objects and the corridor's end bound s from above (for steps >= 1). A stop line
     // already behind the ego's front has been passed and is ignored.

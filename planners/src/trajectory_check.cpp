@@ -87,8 +87,8 @@ CheckReport checkTrajectory(const CorridorProblem& problem, const VehicleParamet
     }
   }
   const double dt = options.stepTime;
-  // The first point is the ego state.
-  if ((pts.front().position - problem.ego.position).norm() > 0.05) {
+  // The first point is the ego state (moved sideways by at most the planner's start projection).
+  if ((pts.front().position - problem.ego.position).norm() > 0.05 + std::max(0.0, options.maxStartProjection)) {
     fail(pts.front().time, "first point is not at the ego position",
          (pts.front().position - problem.ego.position).norm());
   }

@@ -192,9 +192,35 @@ TEST(planners_CorridorPlanner, OffsetStartReturnsToTheReferenceLine) {
   EXPECT_LT(std::abs(result.trajectory->points.back().position.y()), 0.2);
 }
 
+// In closed loop a tracking error of a few centimetres puts the start's covering circles on or
+// beyond a bound the previous plan kept tight to (the inner edge of a turn); the lateral state of
+// step 1 is fixed by the start up to millimetres of jerk, so every such replan was infeasible
+// (seen on the embedded town's first right turn). The start is moved inside by up to
+// maxStartProjection instead.
+TEST(planners_CorridorPlanner, StartWithItsFootprintCirclesJustBeyondABoundIsMovedInside) {
+  RoadScenarioOptions o;
+  o.egoOffset = -0.51;  // the circles (radius 1.29 m) reach 5 cm beyond the right bound at -1.75 m
+  const auto scenario = makeRoadScenario(o);
+  CorridorPlanner planner;
+  const PlanResult result = planAndCheck(planner, scenario.problem);
+  ASSERT_TRUE(result.ok()) << result.message;
+  const auto& first = result.trajectory->points.front();
+  const double moved = (first.position - scenario.problem.ego.position).norm();
+  EXPECT_GT(moved, 0.04);
+  EXPECT_LT(moved, 0.1);
+  EXPECT_GT(first.position.y() - scenario.problem.ego.position.y(), 0.0);  // towards the inside
+  // Without the projection the start is infeasible, as it was.
+  PlannerOptions strict;
+  strict.maxStartProjection = 0.0;
+  CorridorPlanner old(VehicleParameters{}, strict);
+  EXPECT_FALSE(old.plan(scenario.problem).ok());
+}
+
 TEST(planners_CorridorPlanner, MoreCoveringCirclesAdmitAStartFurtherOffCentre) {
   RoadScenarioOptions o;
-  o.egoOffset = 0.55;  // 3 circles allow 0.46 m in a 3.5 m lane, 5 circles 0.64 m
+  // 3 circles allow 0.46 m in a 3.5 m lane (0.56 m with the start moved inside by at most
+  // 0.1 m), 5 circles 0.64 m.
+  o.egoOffset = 0.62;
   const auto scenario = makeRoadScenario(o);
   CorridorPlanner three;
   EXPECT_FALSE(planAndCheck(three, scenario.problem).ok());

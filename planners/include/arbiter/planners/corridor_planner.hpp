@@ -25,6 +25,12 @@ struct PlannerOptions {
   double frameSmoothing = 2.0;  ///< m, sigma of the Gaussian smoothing of the reference line
   double comfortLateralAcceleration = 2.0;  ///< m/s^2, caps the speed objective in curves
 
+  /// m: a start whose footprint circles lie on or beyond a bound (now or after the first step,
+  /// coasting) is planned from the nearest lateral offset inside instead, up to this far; the
+  /// trajectory then starts that far from the ego, which its controller closes. A few
+  /// centimetres of tracking error against a bound the previous plan kept tight to made every
+  /// replan infeasible (the first step's lateral state is fixed by the start). 0: never move it.
+  double maxStartProjection = 0.1;
   double stopDeceleration = 3.0;  ///< m/s^2: at the horizon's end the ego must be able to
                                   ///< stop before the stop bound with this deceleration
   double weightJerk = 1.0;
