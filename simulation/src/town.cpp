@@ -27,7 +27,7 @@ constexpr std::array<double, kCols> kX{-370.0, 0.0, 370.0, 740.0, 1110.0, 1480.0
 constexpr std::array<double, kRows> kY{0.0, 360.0, 680.0};
 constexpr std::array<const char*, kCols> kColName{"V", "W", "K1", "B", "K3", "E"};
 constexpr std::array<const char*, kRows> kRowName{"A", "C", "D"};
-constexpr double kMargin = 8.0;            // junction box beyond the crossing road's kerb
+constexpr double kMargin = 12.0;           // junction box beyond the crossing road's kerb
 constexpr double kRoundaboutArm = 36.0;    // arm ends from the roundabout's centre
 constexpr double kHighwayY = 1000.0;       // centre of the highway's median
 constexpr double kHighwayLane = 3.75;
@@ -408,6 +408,16 @@ class TownBuilder {
     info_.places["B north lane 0"] = b.laneletAt(true, 0, 150.0);
     info_.places["B south lane 1 at E"] = b.laneletAt(false, 1, kEAt);
     info_.places["B south lane 0 at E"] = b.laneletAt(false, 0, kEAt);
+    // Where the scenarios happen (scenario.hpp): the first lanelets of those stretches.
+    const Road& aWest = road(rowKey(A, W));
+    info_.places["A west lane 0 W-K1"] = aWest.laneletAt(false, 0, 0.0);
+    info_.places["A west lane 1 W-K1"] = aWest.laneletAt(false, 1, 0.0);
+    const Road& hw = road("HW-east:2");
+    info_.places["highway east right lane"] = hw.laneletAt(true, 0, 0.0);
+    info_.places["highway east left lane"] = hw.laneletAt(true, 1, 0.0);
+    const Road& eSouth = road(colKey(E, A));
+    info_.places["E south lane 0 A-C"] = eSouth.laneletAt(false, 0, 0.0);
+    info_.places["E south lane 1 A-C"] = eSouth.laneletAt(false, 1, 0.0);
   }
 
   OsmDocument doc_;

@@ -1,0 +1,86 @@
+#pragma once
+// trace.jsonl, the record of a drive: a header line, then one line per decision tick with the
+// snapshot the graph decided on (time, ego state, objects, traffic-light states) and the
+// decision trace (verification::writeTraceLine's JSON). Numbers are written in their shortest
+// round-trip form, so a replay rebuilds every snapshot bit for bit.
+//
+//   {"format":"arbiter-drive-trace","version":1,"map":"town","origin":[49,8.4],"graph":"full",
+//    "via":[[12,false],...],"parkingGoal":{"x":..,"y":..,"yaw":..,"area":..},"replanPeriod":0.5,
+//    "seed":1,"scenario":"","prediction":"constant velocity along the lane","nodes":[names]}
+//   {"tick":1,"time":0,"ego":{"x":..,"y":..,"yaw":..,"speed":..,"acceleration":..,"curvature":..,
+//    "steering":..},"objects":[{"id":1001,"type":"car","length":4.5,"width":1.8,"x":..,"y":..,
+//    "yaw":..,"speed":..,"acceleration":..}],"lights":[[7001,"green"],...],"decision":{...}}
+// An object whose future is known (a recorded CommonRoad obstacle) carries "prediction":
+// [[t,x,y,yaw,v],...]; the others are predicted again by the drive's prediction model.
+//
+// replayDriveTrace runs the recorded snapshots through a fresh graph of the same kind and
+// parameters and compares each tick's decision trace with the recorded one.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "arbiter/arbitration/trace.hpp"
+#include "arbiter/behaviors/environment.hpp"
+#include "arbiter/geometry/projection.hpp"
+
+namespace arbiter::simulation {
+
+struct TraceHeader {
+  std::string map = "town";  ///< "town" (the embedded map) or a map file
+  geometry::GeoPoint origin;
+  bool lenient = false;
+  std::string graph = "full";
+  std::vector<geometry::LaneletRef> via;  ///< the route: geometry::RoutingGraph::routeThrough(via)
+  std::optional<behaviors::ParkingGoal> parkingGoal;
+  double replanPeriod = 0.0;
+  std::uint64_t seed = 0;
+  std::string scenario;
+  std::string prediction;
+  std::vector<std::string> nodes;  ///< the graph's node names, in index order
+};
+
+std::string writeHeader(const TraceHeader& header);
+/// Throws std::runtime_error naming the problem.
+TraceHeader parseHeader(std::string_view line);
+
+/// One tick's line. `known` flags the objects whose prediction was known (written out).
+std::string writeTick(const behaviors::Environment& env, const std::vector<bool>& known,
+                      const arbitration::DecisionTrace& trace);
+
+struct RecordedTick {
+  std::uint64_t tick = 0;
+  double time = 0.0;
+  behaviors::EgoState ego;
+  std::vector<behaviors::Object> objects;  ///< predictions only where recorded
+  std::vector<bool> known;
+  std::vector<behaviors::TrafficLightState> lights;
+  std::string decision;  ///< the decision trace's JSON, re-serialized canonically
+};
+
+/// Throws std::runtime_error naming the problem.
+RecordedTick parseTick(std::string_view line);
+
+/// The canonical text of a decision trace line (parsed and dumped, for comparisons).
+std::string canonicalDecision(std::string_view traceLineJson);
+
+struct ReplayReport {
+  std::size_t ticks = 0;
+  std::size_t mismatches = 0;
+  std::string firstMismatch;  ///< "tick 812: node 'ChangeLaneRight' ..." or ""
+};
+
+/// Loads the map a header names ("town" or a file, projected around the header's origin).
+using MapLoader = std::function<std::shared_ptr<const behaviors::DrivingMap>(const TraceHeader&)>;
+MapLoader defaultMapLoader();
+
+/// Replays a trace file. Throws std::runtime_error for a file that is not a drive trace, with
+/// the file, the line and what is wrong.
+ReplayReport replayDriveTrace(const std::filesystem::path& trace, const MapLoader& loader = defaultMapLoader());
+
+}  // namespace arbiter::simulation

@@ -1,0 +1,273 @@
+#include "arbiter/simulation/recording.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "arbiter/behaviors/graphs.hpp"
+#include "arbiter/geometry/load.hpp"
+#include "arbiter/simulation/prediction.hpp"
+#include "arbiter/simulation/simulator.hpp"
+#include "arbiter/simulation/town.hpp"
+#include "arbiter/verification/format.hpp"
+
+namespace arbiter::simulation {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+constexpr const char* kFormat = "arbiter-drive-trace";
+
+std::optional<behaviors::SignalColor> colorFromString(const std::string& s) {
+  for (const auto c : {behaviors::SignalColor::Unknown, behaviors::SignalColor::Red, behaviors::SignalColor::RedAmber,
+                       behaviors::SignalColor::Amber, behaviors::SignalColor::Green, behaviors::SignalColor::Off}) {
+    if (behaviors::toString(c) == s) return c;
+  }
+  return std::nullopt;
+}
+
+const Json& need(const Json& j, const char* key, const std::string& where) {
+  const auto it = j.find(key);
+  if (it == j.end()) throw std::runtime_error(where + ": missing \"" + key + "\"");
+  return *it;
+}
+
+double number(const Json& j, const char* key, const std::string& where) {
+  const Json& v = need(j, key, where);
+  if (!v.is_number()) throw std::runtime_error(where + ": \"" + key + "\" is not a number");
+  return v.get<double>();
+}
+
+}  // namespace
+
+std::string writeHeader(const TraceHeader& h) {
+  Json j;
+  j["format"] = kFormat;
+  j["version"] = 1;
+  j["map"] = h.map;
+  j["origin"] = {h.origin.lat, h.origin.lon};
+  j["lenient"] = h.lenient;
+  j["graph"] = h.graph;
+  Json via = Json::array();
+  for (const auto& r : h.via) via.push_back({r.id, r.inverted});
+  j["via"] = via;
+  if (h.parkingGoal) {
+    Json g{{"x", h.parkingGoal->pose.position.x}, {"y", h.parkingGoal->pose.position.y}, {"yaw", h.parkingGoal->pose.yaw}};
+    if (h.parkingGoal->area) g["area"] = *h.parkingGoal->area;
+    j["parkingGoal"] = g;
+  }
+  j["replanPeriod"] = h.replanPeriod;
+  j["seed"] = h.seed;
+  j["scenario"] = h.scenario;
+  j["prediction"] = h.prediction;
+  j["nodes"] = h.nodes;
+  return j.dump();
+}
+
+TraceHeader parseHeader(std::string_view line) {
+  Json j;
+  try {
+    j = Json::parse(line);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::runtime_error(std::string("line 1: not JSON: ") + e.what());
+  }
+  const std::string where = "line 1 (header)";
+  if (!j.is_object() || j.value("format", "") != kFormat) {
+    throw std::runtime_error(where + ": not an arbiter drive trace (\"format\" is not \"" + kFormat + "\")");
+  }
+  TraceHeader h;
+  h.map = need(j, "map", where).get<std::string>();
+  const Json& origin = need(j, "origin", where);
+  if (!origin.is_array() || origin.size() != 2) throw std::runtime_error(where + ": \"origin\" is not [lat, lon]");
+  h.origin = {origin[0].get<double>(), origin[1].get<double>()};
+  h.lenient = j.value("lenient", false);
+  h.graph = need(j, "graph", where).get<std::string>();
+  for (const auto& v : need(j, "via", where)) h.via.push_back({v.at(0).get<Id>(), v.at(1).get<bool>()});
+  if (const auto it = j.find("parkingGoal"); it != j.end()) {
+    behaviors::ParkingGoal g;
+    g.pose = {{number(*it, "x", where), number(*it, "y", where)}, number(*it, "yaw", where)};
+    if (it->contains("area")) g.area = it->at("area").get<Id>();
+    h.parkingGoal = g;
+  }
+  h.replanPeriod = number(j, "replanPeriod", where);
+  h.seed = j.value("seed", std::uint64_t{0});
+  h.scenario = j.value("scenario", "");
+  h.prediction = j.value("prediction", "");
+  if (const auto it = j.find("nodes"); it != j.end()) h.nodes = it->get<std::vector<std::string>>();
+  return h;
+}
+
+std::string writeTick(const behaviors::Environment& env, const std::vector<bool>& known,
+                      const arbitration::DecisionTrace& trace) {
+  Json j;
+  j["tick"] = trace.tick;
+  j["time"] = env.time;
+  j["ego"] = {{"x", env.ego.pose.position.x}, {"y", env.ego.pose.position.y}, {"yaw", env.ego.pose.yaw},
+              {"speed", env.ego.speed}, {"acceleration", env.ego.acceleration}, {"curvature", env.ego.curvature},
+              {"steering", env.ego.steeringAngle}};
+  Json objects = Json::array();
+  for (std::size_t i = 0; i < env.objects.size(); ++i) {
+    const auto& o = env.objects[i];
+    Json jo{{"id", o.id},       {"type", std::string(behaviors::toString(o.type))},
+            {"length", o.length}, {"width", o.width},
+            {"x", o.pose.position.x}, {"y", o.pose.position.y},
+            {"yaw", o.pose.yaw},  {"speed", o.speed},
+            {"acceleration", o.acceleration}};
+    if (i < known.size() && known[i]) {
+      Json p = Json::array();
+      for (const auto& s : o.prediction) p.push_back({s.t, s.pose.position.x, s.pose.position.y, s.pose.yaw, s.speed});
+      jo["prediction"] = p;
+    }
+    objects.push_back(std::move(jo));
+  }
+  j["objects"] = std::move(objects);
+  Json lights = Json::array();
+  for (const auto& l : env.trafficLights) lights.push_back({l.id, std::string(behaviors::toString(l.color))});
+  j["lights"] = std::move(lights);
+  std::string text = j.dump();
+  text.pop_back();  // the closing brace: the decision trace goes in as it is written
+  text += ",\"decision\":";
+  text += verification::writeTraceLine(trace);
+  text += '}';
+  return text;
+}
+
+RecordedTick parseTick(std::string_view line) {
+  Json j;
+  try {
+    j = Json::parse(line);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::runtime_error(std::string("not JSON: ") + e.what());
+  }
+  const std::string where = "tick line";
+  RecordedTick r;
+  r.tick = need(j, "tick", where).get<std::uint64_t>();
+  r.time = number(j, "time", where);
+  const Json& e = need(j, "ego", where);
+  r.ego.pose = {{number(e, "x", where), number(e, "y", where)}, number(e, "yaw", where)};
+  r.ego.speed = number(e, "speed", where);
+  r.ego.acceleration = number(e, "acceleration", where);
+  r.ego.curvature = number(e, "curvature", where);
+  r.ego.steeringAngle = number(e, "steering", where);
+  for (const auto& jo : need(j, "objects", where)) {
+    behaviors::Object o;
+    o.id = jo.at("id").get<Id>();
+    const auto type = behaviors::objectTypeFromString(jo.at("type").get<std::string>());
+    if (!type) throw std::runtime_error(where + ": object " + std::to_string(o.id) + " has an unknown type");
+    o.type = *type;
+    o.length = jo.at("length").get<double>();
+    o.width = jo.at("width").get<double>();
+    o.pose = {{jo.at("x").get<double>(), jo.at("y").get<double>()}, jo.at("yaw").get<double>()};
+    o.speed = jo.at("speed").get<double>();
+    o.acceleration = jo.at("acceleration").get<double>();
+    const bool isKnown = jo.contains("prediction");
+    if (isKnown) {
+      for (const auto& s : jo.at("prediction")) {
+        o.prediction.push_back({s.at(0).get<double>(), {{s.at(1).get<double>(), s.at(2).get<double>()}, s.at(3).get<double>()},
+                                s.at(4).get<double>()});
+      }
+    }
+    r.objects.push_back(std::move(o));
+    r.known.push_back(isKnown);
+  }
+  for (const auto& l : need(j, "lights", where)) {
+    const auto c = colorFromString(l.at(1).get<std::string>());
+    if (!c) throw std::runtime_error(where + ": unknown light colour");
+    r.lights.push_back({l.at(0).get<Id>(), *c});
+  }
+  r.decision = need(j, "decision", where).dump();
+  return r;
+}
+
+std::string canonicalDecision(std::string_view traceLineJson) { return Json::parse(traceLineJson).dump(); }
+
+MapLoader defaultMapLoader() {
+  return [](const TraceHeader& h) -> std::shared_ptr<const behaviors::DrivingMap> {
+    if (h.map == "town") return behaviors::DrivingMap::create(loadTown(generateTown()));
+    const geometry::UtmProjector projector(h.origin);
+    geometry::LoadOptions options;
+    options.strict = !h.lenient;
+    auto loaded = geometry::loadMap(h.map, projector, options);
+    if (loaded.scenario) return behaviors::DrivingMap::create(std::move(loaded.scenario->map));
+    return behaviors::DrivingMap::create(std::move(*loaded.lanelet2));
+  };
+}
+
+ReplayReport replayDriveTrace(const std::filesystem::path& path, const MapLoader& loader) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path.string() + ": cannot open the file");
+  std::string line;
+  if (!std::getline(in, line)) throw std::runtime_error(path.string() + ": empty file");
+  TraceHeader header;
+  try {
+    header = parseHeader(line);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path.string() + ": " + e.what());
+  }
+  const auto kind = behaviors::graphKindFromString(header.graph);
+  if (!kind) throw std::runtime_error(path.string() + ": line 1: unknown graph '" + header.graph + "'");
+  const auto map = loader(header);
+  std::shared_ptr<const geometry::Route> route;
+  if (!header.via.empty()) {
+    auto r = map->routing().routeThrough(header.via);
+    if (!r) throw std::runtime_error(path.string() + ": line 1: the recorded route does not exist on the map");
+    route = std::make_shared<const geometry::Route>(std::move(*r));
+  }
+  behaviors::Parameters params = driveBehaviorParameters();
+  params.replanPeriod = header.replanPeriod;
+  const auto stack = behaviors::makeStack(*kind, params);
+  auto graph = stack.graph();
+  if (!header.nodes.empty()) {
+    std::vector<std::string> names;
+    for (const auto& n : graph->structure()) names.push_back(n.name);
+    if (names != header.nodes) throw std::runtime_error(path.string() + ": line 1: the recorded graph differs from this build's '" + header.graph + "' graph");
+  }
+  const ConstantVelocityAlongLane model;
+  const behaviors::Vehicle vehicle;
+  ReplayReport report;
+  std::size_t number = 1;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty()) continue;
+    RecordedTick r;
+    try {
+      r = parseTick(line);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(path.string() + ": line " + std::to_string(number) + ": " + e.what());
+    }
+    behaviors::Environment env;
+    env.map = map;
+    env.route = route;
+    env.time = r.time;
+    env.ego = r.ego;
+    env.vehicle = vehicle;
+    env.parkingGoal = header.parkingGoal;
+    env.trafficLights = r.lights;
+    env.objects = std::move(r.objects);
+    for (std::size_t i = 0; i < env.objects.size(); ++i) {
+      auto& o = env.objects[i];
+      if (r.known[i]) {
+        o.covariance.assign(o.prediction.size(), behaviors::Covariance2{0.04, 0.0, 0.04});
+      } else {
+        model.predict(*map, r.time, o);
+      }
+    }
+    env.prepare();
+    (void)graph->tick(env, arbitration::Time{r.time});
+    ++report.ticks;
+    const std::string again = canonicalDecision(verification::writeTraceLine(graph->trace()));
+    if (again != r.decision) {
+      ++report.mismatches;
+      if (report.firstMismatch.empty()) {
+        report.firstMismatch = "tick " + std::to_string(r.tick) + " (line " + std::to_string(number) +
+                               "): the replayed decision trace differs; recorded " + r.decision.substr(0, 300) +
+                               " replayed " + again.substr(0, 300);
+      }
+    }
+  }
+  return report;
+}
+
+}  // namespace arbiter::simulation
