@@ -1,5 +1,7 @@
 #include <algorithm>
+#include <cmath>
 #include <fstream>
+#include <numbers>
 #include <set>
 #include <sstream>
 #include <unordered_map>
@@ -73,8 +75,9 @@ class CommonRoadReader {
     for (const pugi::xml_node n : root.children()) maxId_ = std::max(maxId_, idValue(n));
 
     MapBuilder builder(file_, "commonroad " + scenario.version);
-    readSigns(root, builder);
+    readSigns(root, builder, scenario.timeStep);
     for (const pugi::xml_node n : root.children("lanelet")) readLanelet(n, builder);
+    readIntersections(root, builder);
     scenario.map = builder.build(/*inferRelations=*/false);
 
     for (const pugi::xml_node n : root.children()) {
@@ -161,7 +164,127 @@ class CommonRoadReader {
     return Interval{*lo, *hi};
   }
 
-  void readSigns(const pugi::xml_node& root, MapBuilder& builder) {
+  /// A <cycle> of a traffic light; durations and offset are in time steps in the file.
+  std::optional<SignalProgram> program(const pugi::xml_node& cycle, Id id, double timeStep) {
+    SignalProgram p;
+    for (const pugi::xml_node element : cycle.children("cycleElement")) {
+      const auto duration = parseNumber<double>(childText(element, "duration"));
+      const std::string color = childText(element, "color");
+      if (!duration || *duration <= 0.0) {
+        fail(element, "trafficLight", id,
+             "cycle element duration '" + childText(element, "duration") + "' is not a positive number");
+        return std::nullopt;
+      }
+      SignalColor c = SignalColor::Inactive;
+      if (color == "red") c = SignalColor::Red;
+      else if (color == "redYellow") c = SignalColor::RedYellow;
+      else if (color == "yellow") c = SignalColor::Yellow;
+      else if (color == "green") c = SignalColor::Green;
+      else if (color != "inactive") {
+        fail(element, "trafficLight", id, "cycle element color '" + color +
+                                              "' is not red, redYellow, yellow, green or inactive");
+        return std::nullopt;
+      }
+      p.phases.push_back({c, *duration * timeStep});
+    }
+    if (const std::string offset = childText(cycle, "timeOffset"); !offset.empty()) {
+      const auto v = parseNumber<double>(offset);
+      if (!v) {
+        fail(cycle, "trafficLight", id, "timeOffset '" + offset + "' is not a number");
+        return std::nullopt;
+      }
+      p.timeOffset = *v * timeStep;
+    }
+    return p;
+  }
+
+  /// <intersection>: incomings with their lanelets, turn successors and isLeftOf, crossings.
+  void readIntersections(const pugi::xml_node& root, MapBuilder& builder) {
+    for (const pugi::xml_node n : root.children("intersection")) {
+      const auto id = idOf(n, "intersection");
+      if (!id) continue;
+      Intersection x;
+      x.id = *id;
+      bool ok = true;
+      auto lanelets = [&](const pugi::xml_node& parent, const char* tag, std::vector<Id>& out) {
+        for (const pugi::xml_node r : parent.children(tag)) {
+          const auto ref = parseNumber<Id>(r.attribute("ref").value());
+          if (!ref || !laneletIds_.count(*ref)) {
+            fail(r, "intersection", *id, std::string(tag) + " refers to unknown lanelet " +
+                                             r.attribute("ref").value());
+            ok = false;
+            continue;
+          }
+          out.push_back(*ref);
+        }
+      };
+      std::vector<std::pair<pugi::xml_node, Id>> leftOf;
+      for (const pugi::xml_node inc : n.children("incoming")) {
+        const auto incomingId = idOf(inc, "intersection");
+        if (!incomingId) {
+          ok = false;
+          continue;
+        }
+        IntersectionIncoming in;
+        in.id = *incomingId;
+        lanelets(inc, "incomingLanelet", in.lanelets);
+        lanelets(inc, "successorsRight", in.successorsRight);
+        lanelets(inc, "successorsStraight", in.successorsStraight);
+        lanelets(inc, "successorsLeft", in.successorsLeft);
+        if (const pugi::xml_node l = inc.child("isLeftOf")) {
+          const auto ref = parseNumber<Id>(l.attribute("ref").value());
+          if (!ref) {
+            fail(l, "intersection", *id, "isLeftOf reference '" + std::string(l.attribute("ref").value()) +
+                                             "' is not an id");
+            ok = false;
+          } else {
+            leftOf.emplace_back(l, *ref);
+            in.leftOf = *ref;
+          }
+        }
+        if (in.lanelets.empty()) {
+          fail(inc, "intersection", *id, "incoming " + std::to_string(in.id) + " has no incomingLanelet");
+          ok = false;
+        }
+        x.incomings.push_back(std::move(in));
+      }
+      // isLeftOf names another incoming of the same intersection. Some synthesized files name
+      // a lanelet instead; that cannot be read as intended, so it is dropped with a warning.
+      for (IntersectionIncoming& in : x.incomings) {
+        if (!in.leftOf) continue;
+        const bool known = std::any_of(x.incomings.begin(), x.incomings.end(),
+                                       [&](const IntersectionIncoming& o) { return o.id == *in.leftOf; });
+        if (!known) {
+          const auto node = std::find_if(leftOf.begin(), leftOf.end(),
+                                         [&](const auto& p) { return p.second == *in.leftOf; });
+          warn(node == leftOf.end() ? n : node->first, "intersection", *id,
+               "incoming " + std::to_string(in.id) + ": isLeftOf refers to " + std::to_string(*in.leftOf) +
+                   (laneletIds_.count(*in.leftOf) ? ", a lanelet," : "") +
+                   " which is not an incoming of this intersection; ignored (no right-before-left "
+                   "priority from it)");
+          in.leftOf.reset();
+        }
+      }
+      for (const pugi::xml_node c : n.children("crossing")) {
+        if (c.attribute("ref")) {
+          const auto ref = parseNumber<Id>(c.attribute("ref").value());
+          if (ref && laneletIds_.count(*ref)) x.crossings.push_back(*ref);
+          else {
+            fail(c, "intersection", *id, std::string("crossing refers to unknown lanelet ") + c.attribute("ref").value());
+            ok = false;
+          }
+        }
+        lanelets(c, "crossingLanelet", x.crossings);
+      }
+      if (x.incomings.empty()) {
+        fail(n, "intersection", *id, "has no <incoming>");
+        ok = false;
+      }
+      if (ok) builder.addIntersection(std::move(x));
+    }
+  }
+
+  void readSigns(const pugi::xml_node& root, MapBuilder& builder, double timeStep) {
     for (const pugi::xml_node n : root.children("trafficSign")) {
       const auto id = idOf(n, "trafficSign");
       if (!id) continue;
@@ -171,6 +294,7 @@ class CommonRoadReader {
       for (const pugi::xml_node element : n.children("trafficSignElement")) {
         const std::string signId = childText(element, "trafficSignID");
         if (e.subtype.empty()) e.subtype = signId;
+        e.signs.push_back(signId);
         if (isSpeedLimitSign(signId)) {
           const auto v = parseNumber<double>(childText(element, "additionalValue"));
           if (!v || *v <= 0.0) {
@@ -192,6 +316,16 @@ class CommonRoadReader {
       e.kind = RegulatoryElement::Kind::TrafficLight;
       e.subtype = "traffic_light";
       if (const pugi::xml_node p = n.child("position").child("point")) e.position = point(p, "trafficLight", *id);
+      if (const pugi::xml_node cycle = n.child("cycle")) e.program = program(cycle, *id, timeStep);
+      e.direction = childText(n, "direction");
+      if (const std::string active = childText(n, "active"); !active.empty()) {
+        if (active != "true" && active != "false") {
+          fail(n.child("active"), "trafficLight", *id, "active '" + active + "' is not true/false");
+        }
+        e.active = active != "false";
+      }
+      // As commonroad-io: a light without a cycle shows nothing.
+      if (!e.program || e.program->phases.empty()) e.active = false;
       lights_.insert(*id);
       builder.addRegulatoryElement(std::move(e));
     }
@@ -221,6 +355,40 @@ class CommonRoadReader {
       return std::nullopt;
     }
     return Bound{Polyline(std::move(points)), childText(b, "lineMarking")};
+  }
+
+  /// <stopLine>: two points or none (then it is the lanelet's end), marking, sign and light refs.
+  std::optional<LaneletStopLine> stopLine(const pugi::xml_node& n, Id lanelet) {
+    LaneletStopLine stop;
+    std::vector<Point2> points;
+    for (const pugi::xml_node p : n.children("point")) {
+      const auto pt = point(p, "lanelet", lanelet);
+      if (!pt) return std::nullopt;
+      points.push_back(*pt);
+    }
+    if (points.size() == 1 || (points.size() >= 2 && removeConsecutiveDuplicates(points).size() < 2)) {
+      fail(n, "lanelet", lanelet, "stopLine needs two distinct points or none");
+      return std::nullopt;
+    }
+    stop.line = Polyline(std::move(points));
+    stop.marking = childText(n, "lineMarking");
+    for (const pugi::xml_node s : n.children("trafficSignRef")) {
+      const auto ref = parseNumber<Id>(s.attribute("ref").value());
+      if (!ref || !signs_.count(*ref)) {
+        fail(s, "lanelet", lanelet, std::string("stopLine refers to unknown traffic sign ") + s.attribute("ref").value());
+        return std::nullopt;
+      }
+      stop.signs.push_back(*ref);
+    }
+    for (const pugi::xml_node s : n.children("trafficLightRef")) {
+      const auto ref = parseNumber<Id>(s.attribute("ref").value());
+      if (!ref || !lights_.count(*ref)) {
+        fail(s, "lanelet", lanelet, std::string("stopLine refers to unknown traffic light ") + s.attribute("ref").value());
+        return std::nullopt;
+      }
+      stop.lights.push_back(*ref);
+    }
+    return stop;
   }
 
   std::optional<Id> reference(const pugi::xml_node& n, Id lanelet, const char* what) {
@@ -272,6 +440,9 @@ class CommonRoadReader {
     for (const pugi::xml_node t : n.children("laneletType")) {
       const std::string type = t.text().get();
       if (l.subtype.empty()) l.subtype = type;
+      // Every type, comma-separated (a lanelet may be urban and a crosswalk).
+      std::string& types = l.attributes["laneletType"];
+      types += (types.empty() ? "" : ",") + type;
       if (!commonRoadVehicleAccess(type)) l.vehicleAccess = false;
       if (type == "urban") l.location = "urban";
     }
@@ -299,10 +470,31 @@ class CommonRoadReader {
       }
       l.regulatoryElements.push_back(*ref);
     }
+    if (const pugi::xml_node stop = n.child("stopLine")) l.stopLine = stopLine(stop, *id);
     if (hasErrors({issues_.begin() + static_cast<long>(before), issues_.end()})) return;
 
     l.speedLimit = speed.value_or(options_.defaultSpeedLimit);
+    // 2020a road users: cars may drive a lanelet if its users (one-way or bidirectional)
+    // include a motor vehicle, and both ways if its bidirectional users do. Without user
+    // elements (2018b, most files) a lanelet is one-way for everybody.
     l.oneWay = true;
+    const auto users = [&](const char* tag) {
+      std::vector<std::string> out;
+      for (const pugi::xml_node u : n.children(tag)) out.push_back(u.text().get());
+      return out;
+    };
+    const std::vector<std::string> oneWayUsers = users("userOneWay");
+    const std::vector<std::string> bothWayUsers = users("userBidirectional");
+    auto anyCar = [](const std::vector<std::string>& list) {
+      return std::any_of(list.begin(), list.end(), [](const std::string& u) {
+        return u == "vehicle" || u == "car" || u == "truck" || u == "bus" || u == "motorcycle" ||
+               u == "priorityVehicle" || u == "taxi";
+      });
+    };
+    if (!oneWayUsers.empty() || !bothWayUsers.empty()) {
+      l.vehicleAccess = l.vehicleAccess && (anyCar(oneWayUsers) || anyCar(bothWayUsers));
+      l.oneWay = !anyCar(bothWayUsers);
+    }
     l.left = left->polyline;
     l.right = right->polyline;
     l.centre = centreline(l.left, l.right);
@@ -385,43 +577,78 @@ class CommonRoadReader {
     return std::nullopt;
   }
 
-  /// An exact state: position point, orientation, time step; velocity and acceleration optional.
+  /// A state: position (a point, or a set of shapes), orientation, time step (exact integer);
+  /// velocity and acceleration optional. Sets and intervals give their centre as the value and
+  /// are kept as the state's uncertainty.
   std::optional<ObstacleState> state(const pugi::xml_node& n, const char* element, Id id) {
     ObstacleState s;
-    const pugi::xml_node p = n.child("position").child("point");
-    if (!p) {
-      fail(n, element, id, "state has no exact position point");
+    const pugi::xml_node position = n.child("position");
+    if (!position) {
+      fail(n, element, id, "state has no position");
       return std::nullopt;
     }
-    const auto pos = point(p, element, id);
+    bool ok = true;
+    if (const pugi::xml_node p = position.child("point")) {
+      const auto pos = point(p, element, id);
+      ok = pos.has_value();
+      if (pos) s.position = *pos;
+    } else {
+      for (const pugi::xml_node c : position.children()) {
+        const std::string_view name = c.name();
+        if (name != "rectangle" && name != "circle" && name != "polygon") continue;
+        pugi::xml_document one;  // shape() looks for its child by name
+        one.append_copy(c);
+        auto shapeSet = shape(one, element, id);
+        if (!shapeSet) {
+          ok = false;
+          continue;
+        }
+        s.positionSet.push_back(*shapeSet);
+      }
+      if (ok && s.positionSet.empty()) {
+        fail(position, element, id, "state position is neither a point nor rectangles, circles or polygons");
+        return std::nullopt;
+      }
+      // The set's centre: the area-weighted centroid of its shapes.
+      double total = 0.0;
+      Point2 sum;
+      for (const Shape& part : s.positionSet) {
+        const double w = std::max(area(part), 1e-12);
+        sum = sum + centroid(part) * w;
+        total += w;
+      }
+      if (total > 0.0) s.position = sum * (1.0 / total);
+    }
     // Plain values instead of optionals: GCC 12 warns falsely about optional<Interval> here.
     Interval time{-1.0, -2.0};
-    Interval yaw{0.0, -1.0};
     if (n.child("time")) time = interval(n.child("time"), element, id, "time").value_or(time);
-    if (n.child("orientation")) {
-      yaw = interval(n.child("orientation"), element, id, "orientation").value_or(yaw);
-    }
-    if (!pos) return std::nullopt;
+    if (!ok) return std::nullopt;
     if (time.min != time.max || time.min < 0.0 || time.min != std::floor(time.min)) {
       fail(n, element, id, "state has no exact integer time step");
       return std::nullopt;
     }
-    if (yaw.min > yaw.max) {
-      fail(n, element, id, "state has no exact orientation");
-      return std::nullopt;
-    }
-    s.position = *pos;
     s.timeStep = static_cast<int>(time.min);
-    s.orientation = yaw.min;
-    if (n.child("velocity")) {
-      const auto v = interval(n.child("velocity"), element, id, "velocity");
-      if (!v) return std::nullopt;
-      s.velocity = v->min;
-    }
-    if (n.child("acceleration")) {
-      const auto a = interval(n.child("acceleration"), element, id, "acceleration");
-      if (!a) return std::nullopt;
-      s.acceleration = a->min;
+    struct Value {
+      const char* tag;
+      double* value;
+      std::optional<Interval>* set;
+      bool required;
+    };
+    for (const Value& v : {Value{"orientation", &s.orientation, &s.orientationSet, true},
+                           Value{"velocity", &s.velocity, &s.velocitySet, false},
+                           Value{"acceleration", &s.acceleration, &s.accelerationSet, false}}) {
+      const pugi::xml_node node = n.child(v.tag);
+      if (!node) {
+        if (v.required) {
+          fail(n, element, id, std::string("state has no ") + v.tag);
+          return std::nullopt;
+        }
+        continue;
+      }
+      const auto i = interval(node, element, id, v.tag);
+      if (!i) return std::nullopt;
+      *v.value = i->centre();
+      if (i->min != i->max) *v.set = *i;
     }
     return s;
   }
@@ -538,6 +765,40 @@ class CommonRoadReader {
 };
 
 }  // namespace
+
+double area(const Shape& shape) {
+  switch (shape.kind) {
+    case Shape::Kind::Rectangle: return shape.length * shape.width;
+    case Shape::Kind::Circle: return std::numbers::pi * shape.radius * shape.radius;
+    case Shape::Kind::Polygon: {
+      double twice = 0.0;
+      const auto& v = shape.vertices;
+      for (std::size_t i = 0; i < v.size(); ++i) twice += cross(v[i], v[(i + 1) % v.size()]);
+      return 0.5 * std::abs(twice);
+    }
+  }
+  return 0.0;
+}
+
+Point2 centroid(const Shape& shape) {
+  if (shape.kind != Shape::Kind::Polygon) return shape.centre;
+  const auto& v = shape.vertices;
+  double twice = 0.0;
+  Point2 sum;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const Point2 a = v[i];
+    const Point2 b = v[(i + 1) % v.size()];
+    const double c = cross(a, b);
+    twice += c;
+    sum = sum + (a + b) * c;
+  }
+  if (std::abs(twice) < 1e-12) {
+    Point2 mean;
+    for (const Point2& p : v) mean = mean + p * (1.0 / static_cast<double>(v.size()));
+    return mean;
+  }
+  return sum * (1.0 / (3.0 * twice));
+}
 
 Scenario loadCommonRoad(const std::filesystem::path& path, const LoadOptions& options) {
   std::vector<LoadIssue> issues;

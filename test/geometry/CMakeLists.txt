@@ -1,5 +1,5 @@
 arbiter_test(geometry_tests
-  SOURCES loader_test.cpp routing_test.cpp collision_test.cpp
+  SOURCES loader_test.cpp routing_test.cpp collision_test.cpp traffic_rules_test.cpp corridor_test.cpp
   LIBRARIES arbiter::geometry)
 
 # Licence guard for CGAL (issue 6): run by scripts/test through ctest.
@@ -14,3 +14,13 @@ add_test(NAME geometry_cli_map_route
   COMMAND sh -c "$<TARGET_FILE:arbiter> map route ${CMAKE_CURRENT_SOURCE_DIR}/data/two_lanes.osm --origin 49.0005,8.4005 --from 25,5,0 --to 175,1.5 | tee /dev/stderr | grep -q '\"lane_changes\": 1'")
 add_test(NAME geometry_cli_map_svg
   COMMAND sh -c "$<TARGET_FILE:arbiter> map svg ${CMAKE_CURRENT_SOURCE_DIR}/data/two_lanes.osm --origin 49.0005,8.4005 --from 25,5,0 --to 175,1.5 --corridors -o ${CMAKE_CURRENT_BINARY_DIR}/two_lanes.svg && grep -q \"id='corridor1'\" ${CMAKE_CURRENT_BINARY_DIR}/two_lanes.svg")
+add_test(NAME geometry_cli_map_rules
+  COMMAND sh -c "$<TARGET_FILE:arbiter> map rules ${CMAKE_CURRENT_SOURCE_DIR}/data/cr_crossing.xml --lanelet 12 | tee /dev/stderr | grep -q '\"basis\": \"signs\"'")
+add_test(NAME geometry_cli_map_rules_unknown_lanelet
+  COMMAND sh -c "out=$($<TARGET_FILE:arbiter> map rules ${CMAKE_CURRENT_SOURCE_DIR}/data/cr_crossing.xml --lanelet 99 2>&1); code=$?; echo \"$out\"; [ $code -eq 2 ] && echo \"$out\" | grep -q 'no lanelet 99'")
+# An error flood is printed as the first 20 errors of each kind and a count.
+add_test(NAME geometry_cli_map_error_flood
+  COMMAND sh -c "out=$($<TARGET_FILE:arbiter> map info ${CMAKE_CURRENT_SOURCE_DIR}/data/broken/flood.osm 2>&1); code=$?; echo \"$out\"; [ $code -eq 2 ] && [ $(echo \"$out\" | grep -c '^  .*error: way [0-9]*: refers to missing node') -eq 20 ] && echo \"$out\" | grep -q '... and 10 more errors like: way #: refers to missing node #'")
+# --lenient loads what can be used and names every element it leaves out, as a warning.
+add_test(NAME geometry_cli_map_lenient
+  COMMAND sh -c "out=$($<TARGET_FILE:arbiter> map info --lenient ${CMAKE_CURRENT_SOURCE_DIR}/data/broken/missing_node.osm 2>&1); code=$?; echo \"$out\"; [ $code -eq 0 ] && echo \"$out\" | grep -q 'warning: way 10: refers to missing node 99 (left out)' && echo \"$out\" | grep -q 'warning: lanelet 100: .* (left out)' && echo \"$out\" | grep -q '\"left_out\": 2'")

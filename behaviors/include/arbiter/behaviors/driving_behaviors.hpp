@@ -4,6 +4,7 @@
 // trajectory a planner made (Ipopt corridor planner, OMPL parking planner, stop profiles).
 // docs/behaviors.md describes every behavior: conditions, command, parameters, contracts.
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -34,6 +35,13 @@ struct SharedMemory {
     double time = 0.0;
   };
   std::vector<ServedStop> servedStops;
+  /// The expected damage each emergency option computed last, by behavior name, with the time:
+  /// the parts behind the costs of AvoidCollisionInLastResort in the trace.
+  struct DamageRecord {
+    double time = 0.0;
+    DamageEstimate estimate;
+  };
+  std::map<std::string, DamageRecord> damage;
   /// Notes a stop at a line within reach while the ego stands; forgets lines passed long ago.
   void update(const Environment& env, const IntersectionParameters& params);
   bool served(Id line) const;
@@ -141,7 +149,7 @@ class ChangeLane : public DrivingBehavior {
 struct MergeGap {
   std::optional<Id> front;  ///< object ahead of the gap (none: open end)
   std::optional<Id> rear;   ///< object behind the gap
-  double middle = 0.0;      ///< arc length of the gap's middle on the target lane at `time`
+  double middle = 0.0;      ///< m from the ego to the merge point in the gap (along the target lane), at `time`
   double speed = 0.0;       ///< m/s of the gap along the lane
   double length = 0.0;      ///< m bumper to bumper
   double time = 0.0;

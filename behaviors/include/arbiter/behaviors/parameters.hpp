@@ -4,7 +4,9 @@
 // r_max_parking, r_min_freespace, r_min_parking) but publishes no values: the defaults below are
 // ours, each with the reasoning or the source it follows. docs/behaviors.md has the same table.
 
+#include "arbiter/behaviors/harm.hpp"
 #include "arbiter/planners/corridor_planner.hpp"
+#include "arbiter/planners/evasive.hpp"
 #include "arbiter/planners/stop_profiles.hpp"
 
 namespace arbiter::behaviors {
@@ -40,9 +42,11 @@ struct TravelParameters {
   /// corridor (our choice: ordinary urban driving stays below about 2 m/s^2 either way).
   double comfortAcceleration = 1.5;
   double comfortDeceleration = 2.0;
-  /// m/s^2: comfortable lateral acceleration; caps the velocity objective in curves (the same
-  /// value as the corridor planner's comfortLateralAcceleration).
-  double comfortLateralAcceleration = 2.0;
+  /// m/s^2: the lateral acceleration drivers accept in a curve; caps the expected speed there.
+  /// Drivers accept more of it in slow, tight turns than at speed (Reymond et al. 2001); 3.5 m/s^2
+  /// was chosen so that the town's point E, laid out like the paper's, gives PAPER.md's
+  /// 33.4 km/h (test/simulation/point_e_test.cpp). The planner keeps its own comfort value.
+  double comfortLateralAcceleration = 3.5;
   /// m: the estimate looks no farther than this (a longer corridor counts as this long). Where a
   /// shorter corridor ends the profile comes to a stop: that is what makes a corridor that ends
   /// early, before a needed lane change, slow.
@@ -74,6 +78,11 @@ struct LaneChangeParameters {
   double corridorBehind = 10.0;
   /// m/s: no lane change below this speed (a change at standstill is a turn, not a lane change).
   double minSpeed = 1.0;
+  /// A change is only started with at least max(minRoom, speed * minDuration) metres left before
+  /// the ego lane ends: a lateral move of 3.5 m takes about 2.7 s at the planner's 3 m/s^2 of
+  /// lateral acceleration (a sine profile needs sqrt(2 pi d / a)).
+  double minDuration = 2.5;  ///< s
+  double minRoom = 10.0;     ///< m
 };
 
 inline LaneChangeParameters highwayLaneChangeParameters() {
@@ -163,6 +172,22 @@ struct SafeStopParameters {
   double maxDeceleration = 4.0;
 };
 
+/// AvoidCollisionInLastResort = cost by expected damage {EmergencyStop, EvadeObject}
+/// (docs/emergency.md).
+struct EmergencyParameters {
+  /// s: a collision predicted for the trajectory being driven within this time, that a nominal
+  /// stop cannot avoid, calls for an emergency maneuver. 3 s: beyond it the nominal planner has
+  /// time to brake or change lanes; forward-collision warnings commonly use 2-3 s.
+  double ttcThreshold = 3.0;
+  /// s: the horizon of the expected damage and of the nominal-stop check.
+  double horizon = 5.0;
+  /// The evasive candidates (planners/evasive.hpp): offsets, durations, decelerations.
+  planners::EvasiveOptions evasive;
+  /// rad: EvadeObject is stable again (may leave control) once the ego's heading is within this
+  /// of its lane's.
+  double stableHeading = 0.05;
+};
+
 /// The verifier's checks (behaviors/verifier.hpp).
 struct VerifierParameters {
   double accelerationTolerance = 0.3;  ///< m/s^2 above the vehicle's limits
@@ -179,6 +204,9 @@ struct VerifierParameters {
   double drivableTolerance = 0.1;
   /// m: tolerance of the stop-line check (the ego's front may touch the line).
   double stopLineTolerance = 0.3;
+  /// m/s^2: the lateral acceleration emergency maneuvers may use (tyre-road friction of about
+  /// 0.8 g on dry asphalt leaves room for 6 m/s^2 while braking lightly).
+  double emergencyLateralAcceleration = 6.0;
 };
 
 /// Everything, with the defaults above. `automatedDrivingGraph(params)` and
@@ -192,8 +220,23 @@ struct Parameters {
   HighwayParameters highway;
   ParkingParameters parking;
   SafeStopParameters safeStop;
+  EmergencyParameters emergency;
+  HarmParameters harm;
   VerifierParameters verifier;
-  planners::PlannerOptions planner;  ///< Ipopt corridor planner (docs/planners.md)
+  /// Ipopt corridor planner (docs/planners.md). A converging warm-started solve takes 2-10
+  /// iterations, a cold one 7-25; one that has not converged in 40 fails (its option fails, the next one is
+  /// tried). The cap is on iterations, not time, so that a decision does not depend on the
+  /// machine's load; the CPU-time cap stays as a safety net only.
+  planners::PlannerOptions planner = [] {
+    planners::PlannerOptions o;
+    o.maxIterations = 40;
+    o.maxCpuTime = 1.0;
+    return o;
+  }();
+  /// The planner follows at most this many objects of a corridor, those that enter it nearest
+  /// ahead of the ego (each adds a constraint per step; the nearest ones bound the ego anyway,
+  /// and the verifier checks the trajectory against every object).
+  std::size_t maxLeaders = 3;
   /// s: a behavior reuses its previous trajectory for up to this long when the ego is still on
   /// it and its inputs have not changed (event-triggered replanning; 0 plans every tick).
   double replanPeriod = 0.0;

@@ -50,9 +50,10 @@ GapVerdict judgeGap(const geometry::LaneGaps& gaps, const GapAcceptance& accepta
                     double fraction = 1.0);
 
 /// Objects a corridor command must respect: those whose prediction enters the corridor ahead of
-/// the ego within the planner's horizon (moving or not). `role` is their role in the command.
+/// the ego within the planner's horizon (moving or not), the `limit` that enter nearest first.
+/// `role` is their role in the command.
 std::vector<RelevantObject> objectsInCorridor(const Environment& env, const geometry::Corridor& corridor,
-                                              ObjectRole role, double horizon = 5.0);
+                                              ObjectRole role, double horizon = 5.0, std::size_t limit = 3);
 
 /// The ego's arc length on a corridor's reference line.
 double egoArcLength(const Environment& env, const geometry::Corridor& corridor);
@@ -63,5 +64,28 @@ int laneChangesNeededHere(const Environment& env);
 /// The side of a lane change that reduces the lane changes the route needs (nullopt: none needed
 /// or none possible from here).
 std::optional<geometry::Side> neededChangeSide(const Environment& env);
+
+struct PredictedCollision {
+  Id object = 0;
+  double time = 0.0;  ///< absolute
+};
+/// The first collision of the ego moving along `ego` (absolute times) with a predicted object
+/// (FCL, time-aligned). A follower predicted at constant speed into the ego's rear is not the
+/// ego's doing: such objects are left out (rear end: behind the ego's rear quarter, heading
+/// within 45 degrees of the ego's, faster than it).
+std::optional<PredictedCollision> firstCollision(const Environment& env, const std::vector<geometry::TimedPose>& ego);
+/// The trajectory as the collision checker takes it, up to `horizon` seconds after its start.
+std::vector<geometry::TimedPose> timedPoses(const planners::Trajectory& trajectory, double horizon);
+
+/// Drivable space: vehicle lanelets, parking areas and exits (driveways).
+bool drivableAt(const Environment& env, Point2 p);
+/// The footprint, shrunk by `inset` on every side, lies on drivable space (its corners and edge
+/// midpoints are tested).
+bool footprintDrivable(const Environment& env, const geometry::OrientedBox& box, double inset);
+
+/// A pose inside the parking area where the ego's footprint is free (ParkNearGoal's validity
+/// test), aligned with the area's long axis, as near the area's centre as possible; nullopt when
+/// the ego fits nowhere. For choosing a parking goal in a lot.
+std::optional<Pose2> freeParkingPose(const Environment& env, Id area);
 
 }  // namespace arbiter::behaviors
