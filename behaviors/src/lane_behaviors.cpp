@@ -46,6 +46,25 @@ Command FollowLane::command(const Environment& env, Time) {
 // ---------------------------------------------------------------------------------------------
 // ChangeLane
 
+namespace {
+
+/// Whether the ego, as the corridor planner covers it (planners/types.hpp: coveringCircles equal
+/// circles along its axis, PlannerOptions::footprintMargin added), lies in the lane: only then
+/// does the lane's own corridor (FollowEgoLane's) admit it as a start.
+bool coveredInLane(const Environment& env, const std::vector<LaneletRef>& lane) {
+  if (lane.empty()) return false;
+  const auto& v = env.vehicle.limits;
+  const double segment = v.length / std::max(1, v.coveringCircles);
+  const double radius = std::hypot(0.5 * segment, 0.5 * v.width) + planners::PlannerOptions{}.footprintMargin;
+  geometry::OrientedBox box = env.egoFootprint();
+  box.width = std::max(box.width, 2.0 * radius);
+  std::vector<geometry::Id> ids;
+  for (const auto& ref : lane) ids.push_back(ref.id);
+  return env.map->locator().containsFootprint(ids, box);
+}
+
+}  // namespace
+
 ChangeLane::ChangeLane(std::string name, geometry::Side side, RoadMode mode, Kind kind,
                        std::shared_ptr<const Parameters> params, std::shared_ptr<SharedMemory> memory)
     : DrivingBehavior(std::move(name), std::move(params), std::move(memory)), side_(side), mode_(mode), kind_(kind) {}
@@ -112,7 +131,7 @@ bool ChangeLane::commitment(const Environment& env, Time) {
   if (!env.map) return false;
   track(env);
   switch (phase_) {
-    case Phase::Changing: return !targetLane_.empty() && !footprintInLane(env, targetLane_);
+    case Phase::Changing: return !targetLane_.empty() && !coveredInLane(env, targetLane_);
     case Phase::Aborting: return !startLane_.empty() && !footprintInLane(env, startLane_);
     case Phase::Idle: return false;
   }
@@ -143,11 +162,19 @@ Command ChangeLane::command(const Environment& env, Time) {
     return corridorCommand(env, std::move(request));
   }
   if (active() && centreInLane(env, targetLane_)) {
-    // The centre is across: finish in the target lane.
+    // The centre is across: finish in the target lane. Until the footprint is inside it, the
+    // target lane's own corridor does not hold the ego (the planner refuses such a start), so
+    // the change's corridor over both lanes is kept.
     const auto target = detail::laneletUnderEgo(env, targetLane_);
     if (!target) return failed("lost the target lane");
     CorridorRequest request;
-    request.corridor = detail::laneCorridorAlongRoute(env, *target, options);
+    std::optional<geometry::Corridor> both;
+    if (!coveredInLane(env, targetLane_)) {
+      if (const auto start = detail::laneletUnderEgo(env, startLane_)) {
+        both = geometry::laneChangeCorridor(map, *env.route, *start, side_, p.maxLaneChangeDistance, options);
+      }
+    }
+    request.corridor = both ? std::move(*both) : detail::laneCorridorAlongRoute(env, *target, options);
     request.variant = variant;
     request.signal = signal;
     request.laneChange = true;

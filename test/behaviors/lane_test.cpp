@@ -132,6 +132,36 @@ TEST(ChangeLane, CommitsUntilTheWholeEgoIsInTheTargetLane) {
   EXPECT_FALSE(left.commitment(env, Time{4.0}));
 }
 
+// Seen in closed loop on the embedded town (arbiter drive --graph experiment, tick 113): the
+// moment the ego's centre crossed the line, the change planned in the target lane's own corridor,
+// which the ego's footprint still overhung by 1.27 m, so it failed; ChangeLaneRight (back) won
+// the cost and the ego swayed between the lanes until SafeStop. Finishing keeps the change's
+// corridor over both lanes until the footprint is inside the target lane.
+TEST(ChangeLane, JustAcrossTheLineItFinishesInACorridorThatHoldsTheEgo) {
+  ARBITER_REQUIRE_MAP(map, kUs101);
+  ChangeLane left("ChangeLaneLeft", geometry::Side::Left, RoadMode::Urban, ChangeLane::Kind::Plain, defaults(), nullptr);
+  auto env = situation(map, kMiddle, 20.0, 12.0, kLeftEnd);
+  ASSERT_TRUE(left.invocation(env, Time{0.0}));
+  left.gainControl(env, Time{0.0});
+  const double width = 3.7;
+  env.ego.pose = test::poseOn(*map, kMiddle, 40.0, 0.5 * width + 0.1);  // centre just across
+  env.time = 2.0;
+  env.prepare();
+  ASSERT_TRUE(left.commitment(env, Time{2.0}));
+  const Command c = left.command(env, Time{2.0});
+  EXPECT_TRUE(c.hasTrajectory()) << c.note;
+  EXPECT_NE(c.note.find("finishing"), std::string::npos) << c.note;
+  // Body inside the target lane, 0.7 m off its centre: the planner's covering circles (radius
+  // about 1.3 m) still overhang its bound, so FollowEgoLane could not plan from here (tick 124
+  // of the same drive: ChangeLaneRight took the ego back); the change holds.
+  env.ego.pose = test::poseOn(*map, kLeft, 45.0, -0.7);
+  env.time = 2.5;
+  env.prepare();
+  ASSERT_TRUE(footprintInLane(env, {kLeft}));
+  EXPECT_TRUE(left.commitment(env, Time{2.5}));
+  EXPECT_TRUE(left.command(env, Time{2.5}).hasTrajectory());
+}
+
 TEST(ChangeLane, AbortsWhenTheGapClosesAndCommitsUntilBackInTheStartLane) {
   ARBITER_REQUIRE_MAP(map, kUs101);
   ChangeLane left("ChangeLaneLeft", geometry::Side::Left, RoadMode::Urban, ChangeLane::Kind::Plain, defaults(), nullptr);
