@@ -14,7 +14,8 @@ arbiter_module(simulation SOURCES
   src/scenario.cpp
   src/runtime_checks.cpp
   src/recording.cpp
-  src/simulator.cpp)
+  src/simulator.cpp
+  src/drive.cpp)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(arbiter_simulation
   PUBLIC arbiter::behaviors arbiter::verification arbiter::geometry

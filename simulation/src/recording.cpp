@@ -126,6 +126,7 @@ std::string writeTick(const behaviors::Environment& env, const std::vector<bool>
   Json lights = Json::array();
   for (const auto& l : env.trafficLights) lights.push_back({l.id, std::string(behaviors::toString(l.color))});
   j["lights"] = std::move(lights);
+  j["parkingGoal"] = env.parkingGoal.has_value();  // handed out at the route's goal lanelet
   std::string text = j.dump();
   text.pop_back();  // the closing brace: the decision trace goes in as it is written
   text += ",\"decision\":";
@@ -177,6 +178,7 @@ RecordedTick parseTick(std::string_view line) {
     if (!c) throw std::runtime_error(where + ": unknown light colour");
     r.lights.push_back({l.at(0).get<Id>(), *c});
   }
+  r.parkingGoal = j.value("parkingGoal", true);
   r.decision = need(j, "decision", where).dump();
   return r;
 }
@@ -186,10 +188,11 @@ std::string canonicalDecision(std::string_view traceLineJson) { return Json::par
 MapLoader defaultMapLoader() {
   return [](const TraceHeader& h) -> std::shared_ptr<const behaviors::DrivingMap> {
     if (h.map == "town") return behaviors::DrivingMap::create(loadTown(generateTown()));
-    const geometry::UtmProjector projector(h.origin);
+    // The drive's projection: the same origin, the same automatic choice of UTM or TM.
     geometry::LoadOptions options;
     options.strict = !h.lenient;
-    auto loaded = geometry::loadMap(h.map, projector, options);
+    options.origin = h.origin;
+    auto loaded = geometry::loadMap(h.map, options);
     if (loaded.scenario) return behaviors::DrivingMap::create(std::move(loaded.scenario->map));
     return behaviors::DrivingMap::create(std::move(*loaded.lanelet2));
   };
@@ -243,7 +246,7 @@ ReplayReport replayDriveTrace(const std::filesystem::path& path, const MapLoader
     env.time = r.time;
     env.ego = r.ego;
     env.vehicle = vehicle;
-    env.parkingGoal = header.parkingGoal;
+    if (r.parkingGoal) env.parkingGoal = header.parkingGoal;
     env.trafficLights = r.lights;
     env.objects = std::move(r.objects);
     for (std::size_t i = 0; i < env.objects.size(); ++i) {

@@ -109,6 +109,7 @@ struct Simulation::Impl {
   double distance = 0.0;
   double lastAcceleration = 0.0;
   double goalSince = -1.0;
+  bool goalLaneletReached = false;
   Point2 lastProgress;
   double lastProgressTime = 0.0;
   double timeLimit = 0.0;
@@ -192,7 +193,10 @@ struct Simulation::Impl {
     env.time = t;
     env.ego = vehicle.egoState();
     env.vehicle = config.vehicle;
-    env.parkingGoal = setup.parkingGoal;
+    // The parking goal is handed to the behaviors once the ego has reached the route's goal
+    // lanelet (as a mission layer would at the destination): on a loop route from a lot back to
+    // it, ParkNearGoal (goal within r_max_parking) would otherwise park again at the start.
+    if (setup.parkingGoal && (goalLaneletReached || !setup.route)) env.parkingGoal = setup.parkingGoal;
     env.trafficLights = traffic->lights(t);
     const std::vector<ObjectState> truth = traffic->objects();
     env.objects = perceive(truth, env.ego.pose, *setup.map, t, *prediction, config.sensors);
@@ -203,6 +207,11 @@ struct Simulation::Impl {
       }
     }
     env.prepare();
+    if (setup.parkingGoal && !goalLaneletReached && setup.route && env.egoLanelet &&
+        *env.egoLanelet == setup.route->goal() && (setup.route->start() != setup.route->goal() || distance > 50.0)) {
+      goalLaneletReached = true;
+      env.parkingGoal = setup.parkingGoal;
+    }
 
     // 2. The decision and the kernel's run-time checks.
     const arbitration::GraphState before = graph->state();

@@ -1,5 +1,5 @@
 arbiter_test(simulation_tests
-  SOURCES town_test.cpp
+  SOURCES town_test.cpp lane_corridor_test.cpp vehicle_test.cpp idm_test.cpp drive_test.cpp
   LIBRARIES arbiter::simulation)
 
 # `arbiter map generate` writes a file that `arbiter map info` reads back strictly (exit 0), with

@@ -9,7 +9,10 @@
 //    "seed":1,"scenario":"","prediction":"constant velocity along the lane","nodes":[names]}
 //   {"tick":1,"time":0,"ego":{"x":..,"y":..,"yaw":..,"speed":..,"acceleration":..,"curvature":..,
 //    "steering":..},"objects":[{"id":1001,"type":"car","length":4.5,"width":1.8,"x":..,"y":..,
-//    "yaw":..,"speed":..,"acceleration":..}],"lights":[[7001,"green"],...],"decision":{...}}
+//    "yaw":..,"speed":..,"acceleration":..}],"lights":[[7001,"green"],...],"parkingGoal":false,
+//    "decision":{...}}
+// "parkingGoal" says whether the header's parking goal was in the snapshot (the simulator hands
+// it to the behaviors once the ego reaches the route's goal lanelet).
 // An object whose future is known (a recorded CommonRoad obstacle) carries "prediction":
 // [[t,x,y,yaw,v],...]; the others are predicted again by the drive's prediction model.
 //
@@ -60,6 +63,7 @@ struct RecordedTick {
   std::vector<behaviors::Object> objects;  ///< predictions only where recorded
   std::vector<bool> known;
   std::vector<behaviors::TrafficLightState> lights;
+  bool parkingGoal = true;  ///< the header's parking goal was known to the behaviors this tick
   std::string decision;  ///< the decision trace's JSON, re-serialized canonically
 };
 

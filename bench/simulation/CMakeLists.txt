@@ -1,0 +1,3 @@
+arbiter_benchmark(simulation_bench
+  SOURCES simulation_bench.cpp
+  LIBRARIES arbiter::simulation)

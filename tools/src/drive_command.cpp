@@ -1,0 +1,219 @@
+// `arbiter drive`: a closed-loop drive (simulation/): the embedded town's default route by
+// default, or a map file with --from/--to or a random route; writes trace.jsonl, summary.json,
+// timeline.svg and map.svg into --out (issue #13).
+
+#if defined(ARBITER_HAVE_SIMULATION)
+
+#include <unistd.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include "arbiter/simulation/drive.hpp"
+#include "arbiter/simulation/recording.hpp"
+#include "arbiter/simulation/scenario.hpp"
+#include "arbiter/tools/subcommand.hpp"
+
+namespace {
+
+namespace sim = arbiter::simulation;
+using namespace arbiter::tools;
+
+constexpr const char* kUsage =
+    "usage: arbiter drive [--map FILE] [--from LANELET --to LANELET | --random-route SEED]\n"
+    "                     [--scenario NAME] [--graph full|experiment] [--traffic N] [--seed S]\n"
+    "                     [--out DIR] [--json] [--origin LAT,LON] [--lenient] [--time-limit S]\n\n"
+    "Drives the behaviors in closed loop: the ego (single-track model and tracking controller),\n"
+    "traffic (IDM, MOBIL, right of way, lights), pedestrians and scripted events, decisions at\n"
+    "10 Hz with the kernel's run-time checks each tick. Without options: the full graph's default\n"
+    "route on the embedded town, with traffic. Writes into --out (default drive-out):\n"
+    "trace.jsonl (replays with `arbiter drive --replay DIR/trace.jsonl`), summary.json,\n"
+    "timeline.svg and map.svg. --json prints the summary.\n"
+    "scenarios (on the town): evade-pedestrian, evade-blocked, cut-in, blocked-lane, stalled-car\n\n"
+    "exit codes: 0 ok, 1 a collision, leaving the road, a tick without a decision, an invariant\n"
+    "violation or a contract breach, 2 bad input, 3 internal error\n";
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+template <class T>
+T integer(std::string_view text, std::string_view option) {
+  T v{};
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc{} || end != text.data() + text.size()) {
+    throw UsageError(std::string(option) + " needs a non-negative integer, not '" + std::string(text) + "'");
+  }
+  return v;
+}
+
+double real(std::string_view text, std::string_view option) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(std::string(text), &used);
+    if (used == text.size() && std::isfinite(v)) return v;
+  } catch (const std::exception&) {
+  }
+  throw UsageError(std::string(option) + " needs a number, not '" + std::string(text) + "'");
+}
+
+void progressBar(const sim::TickRecord& r, double routeLength) {
+  const double share = routeLength > 0.0 ? std::min(1.0, r.distance / routeLength) : 0.0;
+  const int filled = static_cast<int>(share * 30.0);
+  std::fprintf(stderr, "\r[%-30s] %6.1f s %7.0f m %-24s", std::string(static_cast<std::size_t>(filled), '#').c_str(), r.time,
+               r.distance, r.behavior.c_str());
+}
+
+int runDrive(Args args) {
+  sim::DriveRequest request;
+  sim::SimulationConfig config;
+  std::filesystem::path out = "drive-out";
+  bool json = false;
+  std::string replay;
+  std::optional<int> traffic;
+  try {
+    for (std::size_t i = 0; i < args.size(); ++i) {
+      const std::string_view a = args[i];
+      auto value = [&]() -> std::string_view {
+        if (i + 1 >= args.size()) throw UsageError(std::string(a) + " needs a value");
+        return args[++i];
+      };
+      if (a == "--help" || a == "-h") {
+        std::cout << kUsage;
+        return kExitOk;
+      } else if (a == "--map") {
+        request.mapFile = std::string(value());
+      } else if (a == "--from") {
+        request.from = integer<arbiter::geometry::Id>(value(), a);
+      } else if (a == "--to") {
+        request.to = integer<arbiter::geometry::Id>(value(), a);
+      } else if (a == "--random-route") {
+        request.randomRoute = integer<std::uint64_t>(value(), a);
+      } else if (a == "--scenario") {
+        request.scenario = std::string(value());
+      } else if (a == "--graph") {
+        const auto kind = arbiter::behaviors::graphKindFromString(value());
+        if (!kind) throw UsageError("--graph needs full or experiment");
+        request.graph = *kind;
+      } else if (a == "--traffic") {
+        traffic = integer<int>(value(), a);
+      } else if (a == "--seed") {
+        config.seed = integer<std::uint64_t>(value(), a);
+      } else if (a == "--out") {
+        out = std::string(value());
+      } else if (a == "--json") {
+        json = true;
+      } else if (a == "--lenient") {
+        request.lenient = true;
+      } else if (a == "--time-limit") {
+        config.timeLimit = real(value(), a);
+      } else if (a == "--replay") {
+        replay = std::string(value());
+      } else if (a == "--origin") {
+        const std::string v(value());
+        const auto comma = v.find(',');
+        if (comma == std::string::npos) throw UsageError("--origin needs LAT,LON in degrees");
+        const double lat = real(v.substr(0, comma), a), lon = real(v.substr(comma + 1), a);
+        if (std::abs(lat) > 90.0 || std::abs(lon) > 180.0) throw UsageError("--origin needs LAT,LON in degrees");
+        request.origin = arbiter::geometry::GeoPoint{lat, lon};
+      } else {
+        throw UsageError("unexpected argument '" + std::string(a) + "'");
+      }
+    }
+  } catch (const UsageError& e) {
+    std::cerr << "arbiter drive: " << e.what() << "\n\n" << kUsage;
+    return kExitBadInput;
+  }
+
+  if (!replay.empty()) {
+    sim::ReplayReport report;
+    try {
+      report = sim::replayDriveTrace(replay);
+    } catch (const std::exception& e) {
+      std::cerr << "arbiter drive --replay: " << e.what() << '\n';
+      return kExitBadInput;
+    }
+    std::cout << replay << ": " << report.ticks << " ticks replayed, " << report.mismatches << " differ"
+              << (report.firstMismatch.empty() ? "" : "; first: " + report.firstMismatch) << '\n';
+    return report.mismatches == 0 ? kExitOk : kExitCheckFailed;
+  }
+
+  std::unique_ptr<sim::Scenario> scenario;
+  sim::DriveSetup setup;
+  try {
+    if (!request.scenario.empty()) {
+      if (!request.mapFile.empty() || request.from || request.randomRoute) {
+        throw sim::DriveInputError("--scenario runs on the town's default route (no --map, --from or --random-route)");
+      }
+      request.graph = arbiter::behaviors::GraphKind::Full;
+    }
+    setup = sim::makeDriveSetup(request);
+    if (!request.scenario.empty()) {
+      const sim::Town town = sim::generateTown();
+      scenario = sim::makeTownScenario(request.scenario, town.info, setup.map);
+      if (!scenario) {
+        std::string names;
+        for (const auto& n : sim::townScenarioNames()) names += " " + n;
+        throw sim::DriveInputError("unknown scenario '" + request.scenario + "' (known:" + names + ")");
+      }
+    }
+  } catch (const sim::DriveInputError& e) {
+    std::cerr << "arbiter drive: " << e.what() << '\n';
+    return kExitBadInput;
+  }
+  config.graph = request.graph;
+  config.scenario = request.scenario;
+  if (traffic) {
+    config.traffic.vehicles = *traffic;
+    if (*traffic == 0) config.traffic.pedestrians = 0;
+  }
+
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  std::ofstream trace(out / "trace.jsonl", std::ios::binary);
+  if (ec || !trace) {
+    std::cerr << "arbiter drive: cannot write into " << out.string() << '\n';
+    return kExitBadInput;
+  }
+  const double routeLength = setup.route ? setup.route->length() : 0.0;
+  sim::Simulation simulation(std::move(setup), config, std::move(scenario));
+  simulation.setTraceSink([&](const std::string& line) { trace << line << '\n'; });
+  const bool terminal = isatty(fileno(stderr)) != 0;
+  simulation.run([&](const sim::TickRecord& r) {
+    if (terminal && r.tick % 10 == 0) progressBar(r, routeLength);
+  });
+  if (terminal) std::fputc('\n', stderr);
+  trace.close();
+  const sim::Summary summary = simulation.summary();
+  const std::string text = sim::summaryJson(summary);
+  std::ofstream(out / "summary.json") << text;
+  {
+    std::ofstream timeline(out / "timeline.svg");
+    sim::writeTimelineSvg(timeline, simulation);
+    std::ofstream mapSvg(out / "map.svg");
+    sim::writeMapSvg(mapSvg, simulation);
+  }
+  if (json) {
+    std::cout << text;
+  } else {
+    std::cout << "drove " << static_cast<long>(summary.distance) << " m of " << static_cast<long>(summary.routeLength)
+              << " m in " << summary.simTime << " s (" << summary.end << "), " << summary.realtimeFactor
+              << "x real time; collisions " << summary.collisions << ", ticks without decision "
+              << summary.ticksWithoutDecision << ", invariant violations " << summary.invariantViolations
+              << ", contract breaches " << summary.contractBreaches << ", offroad ticks " << summary.offroadTicks
+              << "; wrote " << out.string() << "/{trace.jsonl,summary.json,timeline.svg,map.svg}\n";
+  }
+  return sim::exitCode(summary);
+}
+
+}  // namespace
+
+ARBITER_SUBCOMMAND(drive, "drive the behaviors in closed loop (simulator, traffic, scenarios)", runDrive);
+
+#endif  // ARBITER_HAVE_SIMULATION
