@@ -27,7 +27,7 @@ constexpr std::array<double, kCols> kX{-370.0, 0.0, 370.0, 740.0, 1110.0, 1480.0
 constexpr std::array<double, kRows> kY{0.0, 360.0, 680.0};
 constexpr std::array<const char*, kCols> kColName{"V", "W", "K1", "B", "K3", "E"};
 constexpr std::array<const char*, kRows> kRowName{"A", "C", "D"};
-constexpr double kMargin = 12.0;           // junction box beyond the crossing road's kerb
+constexpr double kMargin = 8.0;            // junction box beyond the crossing road's kerb
 constexpr double kRoundaboutArm = 36.0;    // arm ends from the roundabout's centre
 constexpr double kHighwayY = 1000.0;       // centre of the highway's median
 constexpr double kHighwayLane = 3.75;
