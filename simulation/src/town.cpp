@@ -450,6 +450,16 @@ class TownBuilder {
     info_.places["B north lane 0"] = b.laneletAt(true, 0, 150.0);
     info_.places["B south lane 1 at E"] = info_.pointE.lanelet;
     info_.places["B south lane 0 at E"] = b.laneletAt(false, 0, eAt);
+    // Where the scenarios happen (scenario.hpp): the first lanelets of those stretches.
+    const Road& aWest = road(rowKey(A, W));
+    info_.places["A west lane 0 W-K1"] = aWest.laneletAt(false, 0, 0.0);
+    info_.places["A west lane 1 W-K1"] = aWest.laneletAt(false, 1, 0.0);
+    const Road& hw = road("HW-east:2");
+    info_.places["highway east right lane"] = hw.laneletAt(true, 0, 0.0);
+    info_.places["highway east left lane"] = hw.laneletAt(true, 1, 0.0);
+    const Road& eSouth = road(colKey(E, A));
+    info_.places["E south lane 0 A-C"] = eSouth.laneletAt(false, 0, 0.0);
+    info_.places["E south lane 1 A-C"] = eSouth.laneletAt(false, 1, 0.0);
   }
 
   OsmDocument doc_;
