@@ -166,6 +166,8 @@ if(TARGET arbiter_geometry)
   arbiter_cli_test(map_self_crossing_bound EXIT 0 OUTPUT "\"lanelets\""
     ERROR "1 warning.*self_crossing_bound.osm: warning: lanelet 100: left bound way 10 crosses itself \\(its segments 1 and 3\\)"
     ARGS map info ${map_data}/self_crossing_bound.osm)
+endif()
+
 # The fault-injection campaign (docs/reliability.md): a short run must keep I1 on every tick whose
 # contracts held, and must see ticks without a decision where a contract was breached on purpose
 # (so its counting of them is alive).
