@@ -26,7 +26,7 @@ arb::AbstractInputs RuntimeChecks::inputsFrom(const arb::GraphStructure& structu
 
 std::vector<verification::RuntimeViolation> RuntimeChecks::check(const arb::GraphState& before,
                                                                  const arb::DecisionTrace& trace) {
-  auto out = verification::checkTick(structure_, before, inputsFrom(structure_, trace), trace);
+  auto out = verification::checkTick(structure_, before, trace);
   // I6: lifecycle.
   for (std::size_t i = 0; i < structure_.size() && i < trace.nodes.size(); ++i) {
     const auto& r = trace.nodes[i];
