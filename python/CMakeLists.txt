@@ -14,7 +14,7 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND)
   message(STATUS "arbiter: Python bindings skipped (install python3-dev and pybind11-dev)")
   return()
 endif()
-foreach(module verification geometry behaviors)
+foreach(module verification geometry behaviors simulation)
   if(NOT TARGET arbiter_${module})
     message(STATUS "arbiter: Python bindings skipped (they need the ${module} module)")
     return()
@@ -26,9 +26,9 @@ set(ARBITER_PYTHON_PACKAGE_DIR ${ARBITER_PYTHON_DIR}/arbiter)
 
 # NO_EXTRAS: no -flto (it would re-optimize every static library of the project per build).
 pybind11_add_module(arbiter_python MODULE NO_EXTRAS
-  src/module.cpp src/kernel.cpp src/checkers.cpp src/maps.cpp src/driving.cpp)
+  src/module.cpp src/kernel.cpp src/checkers.cpp src/maps.cpp src/driving.cpp src/drive.cpp)
 target_link_libraries(arbiter_python PRIVATE arbiter::arbitration arbiter::verification arbiter::geometry
-  arbiter::behaviors)
+  arbiter::behaviors arbiter::simulation)
 set_target_properties(arbiter_python PROPERTIES
   OUTPUT_NAME _arbiter
   LIBRARY_OUTPUT_DIRECTORY ${ARBITER_PYTHON_PACKAGE_DIR}

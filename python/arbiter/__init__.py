@@ -2,12 +2,14 @@
 
 The kernel (behaviors as Python classes, the four arbitrators, ``Graph.tick``), the checkers
 (``describe``, ``lint``, ``verify``, ``properties``, ``report``), and maps and geometry
-(``load_map``, routes, corridors, ``check_collision``), and the real automated-driving graph with
-options written in Python (``DrivingStack``, ``DrivingOption``). See docs/python.md for a tutorial.
+(``load_map``, routes, corridors, ``check_collision``), the real automated-driving graph with
+options written in Python (``DrivingStack``, ``DrivingOption``) and the closed loop (``drive``).
+See docs/python.md for a tutorial.
 """
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import shutil
@@ -35,6 +37,7 @@ from ._arbiter import (  # noqa: F401  (the public surface)
     DrivingNode,
     DrivingOption,
     DrivingStack,
+    DriveInputError,
     FormatError,
     Graph,
     Lanelet,
@@ -61,10 +64,11 @@ from ._arbiter import (  # noqa: F401  (the public surface)
 __all__ = [
     "AbstractGraph", "AbstractInputs", "Arbitrator", "Behavior", "CheckFailed", "Contracts", "Corridor",
     "CostArbitrator", "Decision", "DrivingCommand", "DrivingDecision", "DrivingEnvironment", "DrivingGraph",
-    "DrivingMap", "DrivingNode", "DrivingOption", "DrivingStack", "FormatError", "Graph", "Lanelet", "LeafInputs", "Map", "MapLoadError", "Node",
+    "DrivingMap", "DrivingNode", "DrivingOption", "DrivingStack", "DriveInputError", "DriveResult", "FormatError",
+    "Graph", "Lanelet", "LeafInputs", "Map", "MapLoadError", "Node",
     "PredictedObject", "PriorityArbitrator", "PropertyResult", "PropertiesResult", "RandomArbitrator", "Report",
-    "Route", "SequenceArbitrator", "Structure", "Verdict", "VerifyResult", "build_graph", "check_collision", "describe", "lint",
-    "load_driving_map", "load_graph", "load_map", "parse_graph", "properties", "report", "verify",
+    "Route", "SequenceArbitrator", "Structure", "Verdict", "VerifyResult", "build_graph", "check_collision", "describe",
+    "drive", "lint", "load_driving_map", "load_graph", "load_map", "parse_graph", "properties", "report", "verify",
 ]
 
 
@@ -343,3 +347,76 @@ def report(graph: Any, out_dir: os.PathLike | str, *, spin: bool = True, runs: i
         done = _run(args)
         md = out / (Path(path).stem + ".report.md")
     return Report(done.returncode == 0, md, md.read_text() if md.exists() else "", done.stdout)
+
+
+# ----- the closed loop -------------------------------------------------------------------------
+
+
+@dataclass
+class DriveResult:
+    """One closed-loop drive (``drive``).
+
+    ``summary`` has the keys of ``summary.json`` (route_length_m, distance_m, sim_time_s, ticks,
+    end, collisions, invariant_violations, behaviors, ...). ``exit_code`` is what ``arbiter drive``
+    exits with: 0, or 1 for a collision, leaving the road, a tick without a decision, an invariant
+    violation or a contract breach. ``trace`` is the lines of ``trace.jsonl``: the header, then one
+    line per decision tick (docs/simulation.md); ``trace_path`` is that file when ``out_dir`` was
+    given (it also holds summary.json, timeline.svg and map.svg), else None.
+    """
+
+    summary: dict[str, Any]
+    exit_code: int
+    out_dir: Optional[Path] = None
+    _lines: Optional[list[str]] = field(default=None, repr=False)
+
+    @property
+    def trace_path(self) -> Optional[Path]:
+        return self.out_dir / "trace.jsonl" if self.out_dir is not None else None
+
+    @property
+    def trace(self) -> list[str]:
+        """The lines of trace.jsonl (read from ``trace_path`` when it was written to a file)."""
+        if self._lines is None:
+            assert self.trace_path is not None
+            self._lines = self.trace_path.read_text().splitlines()
+        return self._lines
+
+    def ticks(self) -> list[dict[str, Any]]:
+        """The tick lines of the trace, parsed (the header left out)."""
+        return [json.loads(line) for line in self.trace[1:]]
+
+    @property
+    def ok(self) -> bool:
+        return self.exit_code == 0
+
+    def __bool__(self) -> bool:
+        return self.ok
+
+
+def drive(*, graph: str = "full", map_file: Optional[os.PathLike | str] = None,
+          origin: Optional[tuple[float, float]] = None, lenient: bool = False, from_lanelet: Optional[int] = None,
+          to_lanelet: Optional[int] = None, random_route: Optional[int] = None, scenario: str = "", seed: int = 1,
+          traffic: Optional[int] = None, time_limit: float = 0.0,
+          out_dir: Optional[os.PathLike | str] = None) -> DriveResult:
+    """Drives the behaviors in closed loop, as ``arbiter drive`` does (docs/simulation.md).
+
+    Without arguments: the full graph's default route on the embedded town, with traffic. The
+    arguments are the command line's options: ``graph`` ('full' or 'experiment', --graph),
+    ``map_file`` (a Lanelet2 or CommonRoad file, --map; None: the embedded town), ``origin``
+    ((lat, lon) of a Lanelet2 file's projection, --origin), ``lenient`` (--lenient),
+    ``from_lanelet``/``to_lanelet`` (--from/--to), ``random_route`` (a seed, --random-route),
+    ``scenario`` (a town scenario such as 'cut-in', --scenario; it implies the full graph),
+    ``seed`` (traffic, pedestrians and noise, --seed), ``traffic`` (the number of vehicles, 0 also
+    without pedestrians, --traffic; None: the default), ``time_limit`` (simulated seconds, 0: 180 s
+    plus the route at 4 m/s, --time-limit) and ``out_dir`` (where trace.jsonl, summary.json,
+    timeline.svg and map.svg are written, --out; None: nothing is written, the trace stays in
+    memory).
+
+    Raises DriveInputError for bad input, with the message ``arbiter drive`` prints before it
+    exits with code 2 (it names the option as the command line does).
+    """
+    done = _arbiter._drive(graph=graph, map_file=map_file, origin=origin, lenient=lenient, from_lanelet=from_lanelet,
+                           to_lanelet=to_lanelet, random_route=random_route, scenario=scenario, seed=seed,
+                           traffic=traffic, time_limit=time_limit, out_dir=out_dir)
+    return DriveResult(json.loads(done["summary"]), done["exit_code"],
+                       Path(out_dir) if out_dir is not None else None, done["trace"])

@@ -61,5 +61,6 @@ void bindKernel(py::module_& m);
 void bindCheckers(py::module_& m);
 void bindMaps(py::module_& m);
 void bindDriving(py::module_& m);
+void bindDrive(py::module_& m);
 
 }  // namespace arbiter::python

@@ -45,4 +45,5 @@ PYBIND11_MODULE(_arbiter, m) {
   ap::bindCheckers(m);
   ap::bindMaps(m);
   ap::bindDriving(m);
+  ap::bindDrive(m);
 }

@@ -1,7 +1,7 @@
 """The real automated-driving graph (behaviors/graphs.hpp) from Python, with a Python option
 inserted into UrbanDriving: a lane-change policy written in Python whose commands come from the
 real lane-change planner. Verified like any graph, ticked on the shared US-101 scenario (skipped
-where absent). The closed loop (`arbiter drive`) is not on main yet: no drive binding here."""
+where absent). The closed loop is in test_drive.py."""
 
 import pytest
 
