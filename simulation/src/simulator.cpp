@@ -297,10 +297,14 @@ struct Simulation::Impl {
     bool atGoal = false;
     if (setup.parkingGoal) {
       const auto& g = setup.parkingGoal->pose;
-      atGoal = standing && geometry::distance(env.ego.pose.position, g.position) <= config.behaviors.parking.goalTolerance &&
+      // Only once the goal was handed to the behaviors (the goal lanelet reached after driving):
+      // a loop route's parking goal may lie beside the start, where the ego stands at first.
+      atGoal = goalLaneletReached && standing &&
+               geometry::distance(env.ego.pose.position, g.position) <= config.behaviors.parking.goalTolerance &&
                std::abs(geometry::normalizeAngle(env.ego.pose.yaw - g.yaw)) <= config.behaviors.parking.goalHeadingTolerance;
     } else if (setup.route) {
-      atGoal = standing && env.egoLanelet && *env.egoLanelet == setup.route->goal();
+      atGoal = standing && env.egoLanelet && *env.egoLanelet == setup.route->goal() &&
+               (setup.route->start() != setup.route->goal() || distance > 50.0);
     }
     if (atGoal && goalSince < 0.0) goalSince = t;
     if (!atGoal && !setup.parkingGoal) goalSince = -1.0;

@@ -35,6 +35,22 @@ TEST(Drive, TheSameSeedGivesTheSameDriveAndAnotherSeedOtherTraffic) {
   EXPECT_NE(a, c);
 }
 
+TEST(Drive, TheFullGraphDoesNotArriveWhereItStarts) {
+  // Regression: the full route is a loop from a parking lot back to it, and the ego standing in
+  // the lot at the start counted as "parked at the goal": the default drive ended after 5 s,
+  // 0 m driven, goal reached, exit 0.
+  DriveRequest request;
+  request.graph = behaviors::GraphKind::Full;
+  SimulationConfig config;
+  config.graph = request.graph;
+  config.seed = 1;
+  config.traffic.vehicles = 0;
+  Simulation sim(makeDriveSetup(request), config);
+  for (int k = 0; k < 120 && !sim.finished(); ++k) sim.tick();
+  EXPECT_FALSE(sim.finished()) << "ended after " << sim.summary().simTime << " s";
+  EXPECT_FALSE(sim.summary().goalReached);
+}
+
 TEST(Drive, TheTraceReplaysDecisionForDecision) {
   const auto lines = drive(3, 80);
   const auto path = std::filesystem::temp_directory_path() / "arbiter_drive_test_trace.jsonl";
