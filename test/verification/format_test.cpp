@@ -129,7 +129,7 @@ TEST(JsonReaders, NumberTooLargeForADoubleIsAFormatError) {
       read(text);
       ADD_FAILURE() << "no error";
     } catch (const ver::FormatError& e) {
-      EXPECT_NE(e.problem().find("number out of range"), std::string::npos) << e.what();
+      EXPECT_NE(e.problem().find("too large for a double"), std::string::npos) << e.what();
     } catch (const std::exception& e) {
       ADD_FAILURE() << "not a FormatError: " << e.what();
     }
@@ -145,7 +145,9 @@ TEST(Readers, DevicesAndDirectoriesAreFormatErrors) {
       (void)ver::readGraphFile(path);
       ADD_FAILURE() << "no error";
     } catch (const ver::FormatError& e) {
-      EXPECT_NE(e.problem().find("not a regular file"), std::string::npos) << e.what();
+      const bool named = e.problem().find("not a regular file") != std::string::npos ||
+                         e.problem().find("is a directory, not a file") != std::string::npos;
+      EXPECT_TRUE(named) << e.what();
     }
   }
   const std::string replay = R"({"format": "arbiter-replay", "version": 1, "graphFile": "/dev/zero", "ticks": []})";

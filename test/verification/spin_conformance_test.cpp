@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 
 #include "arbiter/properties/generators.hpp"
 #include "arbiter/verification/promela.hpp"
@@ -49,7 +50,13 @@ RC_GTEST_PROP(SpinConformance, SimulationMatchesTheKernelTickByTick, ()) {
   auto state = *properties::genInvState(structure);
   auto table = *properties::genTicks(structure, 6);
   for (auto& row : table) {
-    for (auto& v : row.nodes) v.cost = exact(v.cost);
+    for (auto& v : row.nodes) {
+      // A throwing estimator and a NaN estimate are one input to the model (K2: the option
+      // fails either way); the table has no column for the throw.
+      if (v.costThrows) v.cost = std::numeric_limits<double>::quiet_NaN();
+      v.costThrows = false;
+      v.cost = exact(v.cost);
+    }
   }
 
   PromelaOptions options;
