@@ -41,7 +41,7 @@ if(TARGET arbiter_verification)
   arbiter_cli_test(verify_spin_relative_out EXIT 1
     OUTPUT "I2_fallback_when_all_else_fails +VIOLATED[^\n]*spin-relative-out/[^\n]*replay.json"
     ARGS verify --engine spin --out spin-relative-out ${graphs}/broken-safestop-drawn.json)
-  arbiter_cli_test(verify_all_agree EXIT 0 OUTPUT "I3 +holds +holds +agree.*all invariants hold"
+  arbiter_cli_test(verify_all_agree EXIT 0 OUTPUT "I3 +holds +holds +agree.*I1-I5 hold \\(I6"
     ARGS verify --engine all --out ${out} ${graphs}/paper-experiment.json)
   # SPIN alone does not check I2's "not shadowed": everything it checked holds, yet it must not
   # say "all invariants hold", and it exits 1.
@@ -96,7 +96,7 @@ if(TARGET arbiter_behaviors AND TARGET arbiter_verification)
   arbiter_cli_test(export_driving_graph_unknown EXIT 2 ERROR "unknown --graph 'highway'"
     ARGS export --format json --graph highway)
   add_test(NAME cli.export_driving_graph_full_verifies
-    COMMAND sh -c "$<TARGET_FILE:arbiter> export --format json --graph full -o ${CMAKE_CURRENT_BINARY_DIR}/driving-full.json && cmp ${CMAKE_CURRENT_BINARY_DIR}/driving-full.json ${PROJECT_SOURCE_DIR}/examples/graphs/paper-automated-driving.json && $<TARGET_FILE:arbiter> verify ${CMAKE_CURRENT_BINARY_DIR}/driving-full.json | grep -q 'all invariants hold'")
+    COMMAND sh -c "$<TARGET_FILE:arbiter> export --format json --graph full -o ${CMAKE_CURRENT_BINARY_DIR}/driving-full.json && cmp ${CMAKE_CURRENT_BINARY_DIR}/driving-full.json ${PROJECT_SOURCE_DIR}/examples/graphs/paper-automated-driving.json && $<TARGET_FILE:arbiter> verify ${CMAKE_CURRENT_BINARY_DIR}/driving-full.json | grep -q 'I1-I5 hold (I6'")
 endif()
 
 # arbiter plan: every numeric option is range-checked (exit 2, the range named), numbers are

@@ -43,7 +43,7 @@ std::filesystem::path scratch() {
 TEST(Cli, VerifyProvesThePaperGraph) {
   const auto r = cli("verify " + (kGraphs / "paper-automated-driving.json").string());
   EXPECT_EQ(r.exit, 0) << r.out;
-  EXPECT_NE(r.out.find("all invariants hold"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("I1-I5 hold (I6"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("I5         holds       smt"), std::string::npos) << r.out;
 }
 
@@ -114,12 +114,12 @@ TEST(Cli, SpinAloneNeverSaysAllHold) {
   if (!haveSpin()) GTEST_SKIP() << "spin or a C compiler is not installed";
   const auto r = cli("verify --engine spin --out " + scratch().string() + " " + (kGraphs / "paper-experiment.json").string());
   EXPECT_EQ(r.exit, 1) << r.out;
-  EXPECT_EQ(r.out.find("all invariants hold"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("I1-I5 hold (I6"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("not checked: I2 (not shadowed)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("NOT ESTABLISHED"), std::string::npos) << r.out;
   const auto all = cli("verify --engine all --out " + scratch().string() + " " + (kGraphs / "paper-experiment.json").string());
   EXPECT_EQ(all.exit, 0) << all.out;  // the SMT engine decides what SPIN does not
-  EXPECT_NE(all.out.find("all invariants hold"), std::string::npos) << all.out;
+  EXPECT_NE(all.out.find("I1-I5 hold (I6"), std::string::npos) << all.out;
 }
 
 // Bug: more than 250 nodes (even with two behaviors) made `--engine spin` exit 3.

@@ -23,6 +23,12 @@
 
 namespace {
 
+// The last line of a run whose every claim was established. I6 is no claim of the engines (the
+// SMT table lists it as "not checked", SPIN's model has no lifecycle): the line must not say
+// "all invariants".
+constexpr const char* kEstablished =
+    "I1-I5 hold (I6, the lifecycle, is a run-time property: backed by tests, not proven here)";
+
 namespace ver = arbiter::verification;
 namespace tools = arbiter::tools;
 
@@ -192,7 +198,7 @@ int runSpinEngine(const std::string& graphPath, const arbiter::arbitration::Grap
   const bool violated = !allPassed || !agree || ver::hasErrors(findings) || (smt && smt->anyViolated()) ||
                         result.notShadowed == ver::SpinClaim::Violated;
   std::cout << '\n'
-            << (ok ? "all invariants hold"
+            << (ok ? kEstablished
                    : violated ? "verification FAILED"
                               : "NOT ESTABLISHED: every property SPIN checked holds, but not every invariant was checked "
                                 "(see 'not checked' above; --engine smt or all decides them)")
@@ -314,7 +320,7 @@ int runVerify(tools::Args args) {
     if (engine == "smt") {
       const bool ok = report.allHold() && !ver::hasErrors(findings);
       std::cout << '\n'
-                << (ok ? "all invariants hold"
+                << (ok ? kEstablished
                     : report.anyViolated() || ver::hasErrors(findings) ? "verification FAILED"
                                                                          : "NOT ESTABLISHED: a claim was not checked (see above)")
                 << '\n';
