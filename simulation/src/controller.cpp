@@ -19,6 +19,20 @@ std::size_t indexAt(const planners::Trajectory& trajectory, double t) {
 
 int sign(double x) { return x > 0 ? 1 : (x < 0 ? -1 : 0); }
 
+/// The body's yaw when the footprint's centre runs along a path of curvature kappa with heading
+/// h: the centre (L/2 ahead of the rear axle) moves at the slip angle beta = asin(kappa L / 2)
+/// to the body, towards the inside of the turn.
+double bodyYaw(double heading, double kappa, double L) {
+  return heading - std::asin(std::clamp(0.5 * kappa * L, -0.99, 0.99));
+}
+
+/// The steering angle whose circle takes the centre along curvature kappa: the rear axle's
+/// radius is R = Rc cos(beta), tan(delta) = L / R.
+double steeringFor(double kappa, double L) {
+  const double half = std::clamp(0.5 * kappa * L, -0.99, 0.99);
+  return std::atan(L * kappa / std::sqrt(1.0 - half * half));
+}
+
 }  // namespace
 
 TrajectorySample sampleTrajectory(const planners::Trajectory& trajectory, double t) {
@@ -79,9 +93,12 @@ ActuatorCommand TrackingController::control(const planners::Trajectory& trajecto
       }
     }
   }
-  const double steerForward = std::atan(L * ref.point.curvature);
+  const double steerForward = steeringFor(ref.point.curvature, L);
+  // Standing: the reference stays within 5 cm for the next two seconds. (Asking only for its
+  // speed in 0.3 s held the car for ever under plans that set off gently, 4 cm in the first
+  // second: each new plan from the standstill set off as gently.)
   const bool standing = dir == 0 || (std::abs(vRef) < gains_.standstillSpeed &&
-                                     std::abs(sampleTrajectory(trajectory, now + 0.3).point.speed) < gains_.standstillSpeed);
+                                     sampleTrajectory(trajectory, now + 2.0).s - ref.s < 0.05);
   if (standing && std::abs(v) < gains_.standstillSpeed) {
     integral_ = 0.0;
     cmd.hold = true;
@@ -124,9 +141,12 @@ ActuatorCommand TrackingController::control(const planners::Trajectory& trajecto
   if (dir > 0) {
     // Stanley on the front axle: the path's front-axle points, the nearest segment to the front.
     const Eigen::Vector2d front(st.x + L * std::cos(st.yaw), st.y + L * std::sin(st.yaw));
+    // The front axle of a vehicle whose centre is on the path: L/2 ahead along the body's yaw
+    // (not along the path's tangent: in a turn the centre moves at the slip angle to the body,
+    // and taking the tangent made the car drift to the outside of tight turns by 0.25 m).
     auto frontOf = [&](std::size_t k) {
-      return Eigen::Vector2d(pts[k].position.x() + 0.5 * L * std::cos(pts[k].heading),
-                             pts[k].position.y() + 0.5 * L * std::sin(pts[k].heading));
+      const double yaw = bodyYaw(pts[k].heading, pts[k].curvature, L);
+      return Eigen::Vector2d(pts[k].position.x() + 0.5 * L * std::cos(yaw), pts[k].position.y() + 0.5 * L * std::sin(yaw));
     };
     double best = 1e300;
     double crossTrack = 0.0, pathHeading = st.yaw;
@@ -143,7 +163,9 @@ ActuatorCommand TrackingController::control(const planners::Trajectory& trajecto
         const double h = len2 > 1e-12 ? std::atan2(ab.y(), ab.x()) : pts[k].heading;
         // The desired yaw is the body's heading at that sample (the front axle's path turns
         // ahead of the body; its tangent would make the car turn in early).
-        pathHeading = pts[k].heading + u * geometry::normalizeAngle(pts[k + 1].heading - pts[k].heading);
+        const double yawK = bodyYaw(pts[k].heading, pts[k].curvature, L);
+        const double yawNext = bodyYaw(pts[k + 1].heading, pts[k + 1].curvature, L);
+        pathHeading = yawK + u * geometry::normalizeAngle(yawNext - yawK);
         // Signed along the path's left normal: > 0 when the path lies to the vehicle's left.
         const Eigen::Vector2d toPath = q - front;
         crossTrack = -std::sin(h) * toPath.x() + std::cos(h) * toPath.y();
@@ -152,7 +174,7 @@ ActuatorCommand TrackingController::control(const planners::Trajectory& trajecto
     const double headingError = geometry::normalizeAngle(pathHeading - st.yaw);
     // Feed-forward from the reference at this time (the centre's curvature), not from the point
     // nearest to the front axle: that one lies L/2 ahead and turned the car in early.
-    cmd.steering = std::atan(L * ref.point.curvature) + headingError +
+    cmd.steering = steerForward + headingError +
                    std::atan2(gains_.stanleyGain * crossTrack, gains_.stanleySoftening + std::abs(v));
     return cmd;
   }
@@ -160,8 +182,8 @@ ActuatorCommand TrackingController::control(const planners::Trajectory& trajecto
   // Reverse: pure pursuit on the rear axle.
   const Eigen::Vector2d rear(st.x, st.y);
   auto rearOf = [&](std::size_t k) {
-    return Eigen::Vector2d(pts[k].position.x() - 0.5 * L * std::cos(pts[k].heading),
-                           pts[k].position.y() - 0.5 * L * std::sin(pts[k].heading));
+    const double yaw = bodyYaw(pts[k].heading, pts[k].curvature, L);
+    return Eigen::Vector2d(pts[k].position.x() - 0.5 * L * std::cos(yaw), pts[k].position.y() - 0.5 * L * std::sin(yaw));
   };
   std::size_t nearest = iRef;
   double nearestDistance = 1e300;

@@ -230,6 +230,7 @@ ReplayReport replayDriveTrace(const std::filesystem::path& path, const MapLoader
   const ConstantVelocityAlongLane model;
   const behaviors::Vehicle vehicle;
   ReplayReport report;
+  planners::Trajectory driving;  // as the simulator: the last decided trajectory
   std::size_t number = 1;
   while (std::getline(in, line)) {
     ++number;
@@ -248,6 +249,7 @@ ReplayReport replayDriveTrace(const std::filesystem::path& path, const MapLoader
     env.vehicle = vehicle;
     if (r.parkingGoal) env.parkingGoal = header.parkingGoal;
     env.trafficLights = r.lights;
+    env.driving = driving;
     env.objects = std::move(r.objects);
     for (std::size_t i = 0; i < env.objects.size(); ++i) {
       auto& o = env.objects[i];
@@ -258,7 +260,8 @@ ReplayReport replayDriveTrace(const std::filesystem::path& path, const MapLoader
       }
     }
     env.prepare();
-    (void)graph->tick(env, arbitration::Time{r.time});
+    const auto decision = graph->tick(env, arbitration::Time{r.time});
+    if (decision.decided() && decision.command->hasTrajectory()) driving = decision.command->trajectory;
     ++report.ticks;
     const std::string again = canonicalDecision(verification::writeTraceLine(graph->trace()));
     if (again != r.decision) {

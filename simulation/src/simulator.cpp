@@ -198,6 +198,7 @@ struct Simulation::Impl {
     // it, ParkNearGoal (goal within r_max_parking) would otherwise park again at the start.
     if (setup.parkingGoal && (goalLaneletReached || !setup.route)) env.parkingGoal = setup.parkingGoal;
     env.trafficLights = traffic->lights(t);
+    env.driving = trajectory;  // what the controller executes: the last decided trajectory
     const std::vector<ObjectState> truth = traffic->objects();
     env.objects = perceive(truth, env.ego.pose, *setup.map, t, *prediction, config.sensors);
     std::vector<bool> known;  // in perceive's order: the objects within range

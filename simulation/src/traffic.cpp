@@ -21,6 +21,7 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr Id kFirstVehicleId = 1001;
 constexpr Id kFirstPedestrianId = 5001;
+constexpr double kKerbStand = 0.6;  ///< m beyond a crosswalk's end where pedestrians wait
 
 enum class Kind { Vehicle, Ego, External, Pedestrian };
 
@@ -148,7 +149,29 @@ struct Traffic::Impl {
   Pose2 poseOf(const Pedestrian& w) const {
     const auto& c = net.crosswalks()[static_cast<std::size_t>(w.crosswalk)].centre;
     const double h = c.headingAt(w.u) + (w.dir < 0 ? kPi : 0.0);
-    return {c.pointAt(w.u), geometry::normalizeAngle(h)};
+    // Beyond the crosswalk's ends (a pedestrian waiting on the kerb): along the end segments.
+    const double L = c.length();
+    const double beyond = w.u < 0.0 ? w.u : (w.u > L ? w.u - L : 0.0);
+    const double endHeading = c.headingAt(std::clamp(w.u, 0.0, L));
+    const Point2 at = c.pointAt(w.u) + Point2{std::cos(endHeading), std::sin(endHeading)} * beyond;
+    return {at, geometry::normalizeAngle(h)};
+  }
+
+  /// Arc length of p along c, extended beyond both ends along the end segments: an obstacle
+  /// whose corner reaches into a lanelet that begins ahead of its centre sits at s < 0 there,
+  /// not at the start (a standing ego 1 m before a crossing was "on" the junction's lanelets).
+  static double signedArcLength(const geometry::Polyline& c, Point2 p) {
+    const auto proj = c.project(p);
+    if (c.size() < 2) return proj.s;
+    if (proj.s <= 0.0) {
+      const double h = c.headingAt(0.0);
+      return std::cos(h) * (p.x - c.front().x) + std::sin(h) * (p.y - c.front().y);
+    }
+    if (proj.s >= c.length()) {
+      const double h = c.headingAt(c.length());
+      return c.length() + std::cos(h) * (p.x - c.back().x) + std::sin(h) * (p.y - c.back().y);
+    }
+    return proj.s;
   }
 
   /// Registers a box-shaped obstacle on every node under its corners or centre.
@@ -164,7 +187,7 @@ struct Traffic::Impl {
           if (n < 0 || std::find(seen.begin(), seen.end(), n) != seen.end()) continue;
           seen.push_back(n);
           const auto& c = node(n).lanelet->centre;
-          const double s = c.project(pose.position).s;
+          const double s = signedArcLength(c, pose.position);
           const double along = speed * std::cos(geometry::normalizeAngle(pose.yaw - c.headingAt(s)));
           occupancy[static_cast<std::size_t>(n)].push_back({kind, index, s, along, length});
         }
@@ -292,7 +315,9 @@ struct Traffic::Impl {
     w.crosswalk = static_cast<int>(rng.index(cws.size()));
     w.dir = rng.uniform() < 0.5 ? 1 : -1;
     const double L = cws[static_cast<std::size_t>(w.crosswalk)].centre.length();
-    w.u = w.dir > 0 ? std::min(0.75, 0.5 * L) : std::max(L - 0.75, 0.5 * L);
+    // Waiting on the kerb, just beyond the crosswalk's end: not in a lane (a waiting pedestrian
+    // 0.75 m inside the end overlapped a turning lane's corridor and stopped the ego there).
+    w.u = w.dir > 0 ? -kKerbStand : L + kKerbStand;
     w.speed = p.pedestrianSpeed + rng.uniform(-p.pedestrianSpeedSpread, p.pedestrianSpeedSpread);
     w.state = Pedestrian::State::Waiting;
     w.timer = 0.0;
@@ -375,11 +400,13 @@ struct Traffic::Impl {
     bool egoArrives = false;  ///< the ego is among those arriving first
     Id firstId = std::numeric_limits<Id>::max();
   };
-  ZoneUse zoneUse(int j, double o0, double o1, int self) const {
+  /// `movingOnly`: occupants standing (below 0.5 m/s) do not count.
+  ZoneUse zoneUse(int j, double o0, double o1, int self, bool movingOnly = false) const {
     ZoneUse use;
     auto consider = [&](const Occupant& o, double distanceToZone, double passedAfter) {
       if (o.kind == Kind::Vehicle && o.index == self) return;
       if (o.kind == Kind::Pedestrian) return;
+      if (movingOnly && std::abs(o.speed) < 0.5) return;
       const double front = distanceToZone - 0.5 * o.length;
       if (front <= 0.0) {
         if (passedAfter + 0.5 * o.length < 0.0) return;  // the rear has left the zone
@@ -604,6 +631,60 @@ struct Traffic::Impl {
     }
   }
 
+  /// Whether a box covers part of the crossing's area (within its half depth of the centre
+  /// line, between its ends): perimeter samples every 0.3 m and the centre.
+  static bool covers(const detail::Crosswalk& cw, double halfDepth, const geometry::OrientedBox& box) {
+    const auto corners = box.corners();
+    std::vector<Point2> probes{box.centre};
+    for (std::size_t k = 0; k < corners.size(); ++k) {
+      const Point2 a = corners[k], b = corners[(k + 1) % corners.size()];
+      const double len = geometry::distance(a, b);
+      const int n = std::max(1, static_cast<int>(std::ceil(len / 0.3)));
+      for (int i = 0; i < n; ++i) probes.push_back(a + (b - a) * (static_cast<double>(i) / n));
+    }
+    for (const auto& q : probes) {
+      const auto p = cw.centre.project(q);
+      if (p.s > 0.0 && p.s < cw.centre.length() && std::abs(p.lateral) <= halfDepth) return true;
+    }
+    return false;
+  }
+
+  /// Whether a standing vehicle, the ego or an external object stands on the crossing.
+  bool standingOnCrossing(const detail::Crosswalk& cw) const {
+    const auto* l = map->map().lanelet(cw.lanelet);
+    if (l == nullptr || l->left.empty() || l->right.empty()) return false;
+    const Point2 mid = cw.centre.pointAt(0.5 * cw.centre.length());
+    const double halfDepth = 0.5 * (l->left.project(mid).distance + l->right.project(mid).distance);
+    const auto standingOn = [&](const Pose2& pose, double length, double width, double speed) {
+      return std::abs(speed) < 0.5 && covers(cw, halfDepth, {pose.position, pose.yaw, length, width});
+    };
+    if (standingOn(ego.pose, ego.length, ego.width, ego.speed)) return true;
+    for (const auto& v : vehicles) {
+      if (!v.path.empty() && standingOn(poseOf(v), v.length, v.width, v.speed)) return true;
+    }
+    for (const auto& e : external) {
+      if (standingOn(e.pose, e.length, e.width, e.speed)) return true;
+    }
+    return false;
+  }
+
+  /// Whether q lies within `margin` of a vehicle's, the ego's or an external object's box.
+  bool vehicleNear(Point2 q, double margin) const {
+    const auto near = [&](const Pose2& pose, double length, double width) {
+      const double dx = q.x - pose.position.x, dy = q.y - pose.position.y;
+      const double c = std::cos(pose.yaw), sn = std::sin(pose.yaw);
+      return std::abs(c * dx + sn * dy) <= 0.5 * length + margin && std::abs(-sn * dx + c * dy) <= 0.5 * width + margin;
+    };
+    if (near(ego.pose, ego.length, ego.width)) return true;
+    for (const auto& v : vehicles) {
+      if (!v.path.empty() && near(poseOf(v), v.length, v.width)) return true;
+    }
+    for (const auto& e : external) {
+      if (near(e.pose, e.length, e.width)) return true;
+    }
+    return false;
+  }
+
   void walk(double dt) {
     const auto& cws = net.crosswalks();
     for (auto& w : pedestrians) {
@@ -618,21 +699,29 @@ struct Traffic::Impl {
           const double L = cw.centre.length();
           bool go = w.timer > 1.0;
           if (go && cw.group >= 0) {
-            go = pedestrianPhaseLeft(cw.group, now) > L / w.speed;
+            go = pedestrianPhaseLeft(cw.group, now) > (L + 2.0 * kKerbStand) / w.speed;
           } else if (go) {
-            // A zebra crossing: no vehicle (nor the ego) arriving at it within 4 s.
+            // A zebra crossing: no moving vehicle (nor the ego) on it or arriving at it within
+            // 4 s, and nobody standing on the crossing itself. A vehicle standing before it
+            // waits for the pedestrian (counting it too left both waiting for ever).
             for (const auto& [n, s] : cw.lanes) {
-              const ZoneUse use = zoneUse(n, s - 3.0, s + 3.0, -1);
+              const ZoneUse use = zoneUse(n, s - 3.0, s + 3.0, -1, true);
               if (use.inside || use.arrival < 4.0) go = false;
             }
+            if (go && standingOnCrossing(cw)) go = false;
           }
           if (go) w.state = Pedestrian::State::Crossing;
           break;
         }
         case Pedestrian::State::Crossing: {
           const double L = cws[static_cast<std::size_t>(w.crosswalk)].centre.length();
-          w.u += w.dir * w.speed * dt;
-          if (w.u < 0.5 || w.u > L - 0.5) {
+          // Nobody walks into a car: a vehicle in the way (on the crossing, within 0.5 m of the
+          // next step) makes the pedestrian wait until it has gone.
+          Pedestrian next = w;
+          next.u += w.dir * w.speed * dt;
+          if (vehicleNear(poseOf(next).position, 0.5 + 0.3)) break;
+          w.u = next.u;
+          if ((w.dir > 0 && w.u > L + kKerbStand) || (w.dir < 0 && w.u < -kKerbStand)) {
             w.state = Pedestrian::State::Away;
             w.timer = rng.uniform(10.0, 40.0);
           }

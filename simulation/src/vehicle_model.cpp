@@ -55,8 +55,11 @@ void KinematicBicycle::step(const ActuatorCommand& command, double dt) {
     s.acceleration = 0.0;
     return;  // the brake holds; the wheels may still be steered
   }
-  const double accelTarget = std::clamp(std::isfinite(command.acceleration) ? command.acceleration : 0.0,
-                                        limits_.minAcceleration, limits_.maxAcceleration);
+  double wanted = std::isfinite(command.acceleration) ? command.acceleration : 0.0;
+  // A held brake on a vehicle that still creeps brakes it to rest (below) instead of leaving it
+  // rolling at the few cm/s under the controller's standstill threshold.
+  if (command.hold) wanted = s.speed > 0.0 ? -limits_.holdDeceleration : limits_.holdDeceleration;
+  const double accelTarget = std::clamp(wanted, limits_.minAcceleration, limits_.maxAcceleration);
   s.acceleration = approach(s.acceleration, accelTarget, limits_.maxJerk * dt);
   double a = s.acceleration;
   // The speed limits act like the engine's: no acceleration beyond them.

@@ -1,5 +1,5 @@
 arbiter_test(simulation_tests
-  SOURCES town_test.cpp lane_corridor_test.cpp vehicle_test.cpp idm_test.cpp drive_test.cpp
+  SOURCES town_test.cpp lane_corridor_test.cpp vehicle_test.cpp idm_test.cpp drive_test.cpp traffic_test.cpp
   LIBRARIES arbiter::simulation)
 
 # `arbiter map generate` writes a file that `arbiter map info` reads back strictly (exit 0), with
@@ -18,3 +18,10 @@ arbiter_test(simulation_point_e_tests
 arbiter_test(simulation_highway_tests
   SOURCES highway_test.cpp
   LIBRARIES arbiter::simulation arbiter::behaviors)
+
+# The paper's experiment closed loop on the town (about 50 s): the default route from the parking
+# lot back to it, with traffic, ends parked at the goal; exit 0 means no collision, no tick
+# without a decision, no invariant violation and no contract breach (docs/experiment.md).
+add_test(NAME simulation_cli_experiment_reaches_its_goal
+  COMMAND sh -c "$<TARGET_FILE:arbiter> drive --graph experiment --out ${CMAKE_CURRENT_BINARY_DIR}/experiment --json > ${CMAKE_CURRENT_BINARY_DIR}/experiment.json && grep -q '\"goal_reached\": true' ${CMAKE_CURRENT_BINARY_DIR}/experiment.json && grep -q '\"collisions\": 0,' ${CMAKE_CURRENT_BINARY_DIR}/experiment.json")
+set_tests_properties(simulation_cli_experiment_reaches_its_goal PROPERTIES TIMEOUT 600)

@@ -78,5 +78,21 @@ TEST(KinematicBicycle, ActuatorsStayWithinTheirLimits) {
   }
 }
 
+// A held brake brings a creeping vehicle to rest; it must not hold a small speed forever (the
+// controller asks for the hold below 0.05 m/s: the ego crept 6 m in two minutes of SafeStop,
+// past stop lines and into the standstill distance of the car ahead).
+TEST(KinematicBicycle, AHeldBrakeStopsACreepingVehicle) {
+  for (const double creep : {0.049, -0.03, 0.2}) {
+    KinematicBicycle car(VehicleLimits{}, VehicleState{.speed = creep});
+    const double x0 = car.state().x;
+    for (int k = 0; k < 50; ++k) car.step({.acceleration = 0.0, .steering = 0.0, .hold = true}, 0.01);
+    EXPECT_EQ(car.state().speed, 0.0) << "creeping at " << creep << " m/s";
+    EXPECT_LT(std::abs(car.state().x - x0), 0.05) << "creeping at " << creep << " m/s";
+    const double x1 = car.state().x;
+    for (int k = 0; k < 1000; ++k) car.step({.acceleration = 0.0, .steering = 0.0, .hold = true}, 0.01);
+    EXPECT_EQ(car.state().x, x1);
+  }
+}
+
 }  // namespace
 }  // namespace arbiter::simulation

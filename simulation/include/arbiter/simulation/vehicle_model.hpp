@@ -24,6 +24,7 @@ struct VehicleLimits {
   double minAcceleration = -9.0;  ///< m/s^2
   double maxAcceleration = 3.0;   ///< m/s^2
   double maxJerk = 20.0;          ///< m/s^3, both ways
+  double holdDeceleration = 4.0;  ///< m/s^2: a held brake stops a still creeping vehicle with this
   double maxSteeringAngle = 0.51; ///< rad at the wheels
   double maxSteeringRate = 0.6;   ///< rad/s
   double wheelbase = 2.8;         ///< m
@@ -49,7 +50,7 @@ struct VehicleState {
 struct ActuatorCommand {
   double acceleration = 0.0;  ///< m/s^2, signed (dv/dt)
   double steering = 0.0;      ///< rad
-  bool hold = false;          ///< brake held at standstill (the speed stays 0)
+  bool hold = false;          ///< brake held: brings a creeping vehicle to rest, then keeps it there
 };
 
 class KinematicBicycle {
