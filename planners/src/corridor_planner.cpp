@@ -363,6 +363,19 @@ struct CorridorPlanner::Impl {
       start.dd = 0.0;
       start.ddd = 0.0;
     }
+    // The heading against the reference, dd / v, is bounded from step 1 on and dd changes only
+    // by the lateral jerk: a slow start turned further than the bound (a car creeping off at an
+    // angle in a junction) had no trajectory at all ("dynamics of dd, step 0"). Start within it.
+    {
+      const double maxLateralSpeed = 0.9 * vehicle.maxRelativeHeading * start.v;
+      start.dd = std::clamp(start.dd, -maxLateralSpeed, maxLateralSpeed);
+    }
+    // A vehicle that brakes harder than it can before standing (a held brake at a few cm/s) comes
+    // to rest; the model, with no stop in it, would reverse: v - a^2 / (2 jerk) < 0 has no
+    // trajectory with v >= 0. Start from the hardest braking that still ends at rest instead.
+    if (start.a < 0.0 && start.v - start.a * start.a / (2.0 * vehicle.maxJerk) < 0.0) {
+      start.a = -std::sqrt(2.0 * vehicle.maxJerk * start.v);
+    }
     const double halfLength = 0.5 * vehicle.length;
     const int n = std::max(1, vehicle.coveringCircles);
     const double segment = vehicle.length / n;

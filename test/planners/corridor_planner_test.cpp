@@ -151,6 +151,23 @@ TEST(planners_CorridorPlanner, StopsAtAStopObject) {
   EXPECT_GT(front, stopX - planner.options().stopMargin - 1.0);  // and does stop near it
 }
 
+// A vehicle creeping at 1 cm/s under a held brake (-4 m/s^2) comes to rest within a step; with
+// that start the model (no stop in it) could only reverse, and every plan from the standstill
+// failed ("dynamics of v, step 0"): the ego stood at a red light after it turned green.
+TEST(planners_CorridorPlanner, AStartBrakingToRestIsPlannedFromRest) {
+  RoadScenarioOptions o;
+  o.leadIn = 400.0;
+  o.egoSpeed = 0.01;
+  o.speedLimit = 50.0 / 3.6;
+  auto scenario = makeRoadScenario(o);
+  scenario.problem.ego.acceleration = -4.0;
+  CorridorPlanner planner;
+  const PlanResult result = planAndCheck(planner, scenario.problem);
+  ASSERT_TRUE(result.ok()) << result.message;
+  EXPECT_GT(result.trajectory->points.back().speed, 1.0);  // it drives off
+  for (const auto& p : result.trajectory->points) EXPECT_GE(p.speed, 0.0);
+}
+
 TEST(planners_CorridorPlanner, StopBeyondTheHorizonStaysReachable) {
   RoadScenarioOptions o;
   o.egoSpeed = 50.0 / 3.6;
