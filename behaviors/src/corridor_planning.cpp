@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
+#include <optional>
 #include <tuple>
 
 #include "arbiter/planners/geometry_adapter.hpp"
@@ -27,20 +29,52 @@ planners::Trajectory fromNow(const planners::Trajectory& t, double now) {
   return out;
 }
 
+/// The state the executed trajectory meant the ego to be in now, if the ego is close to it
+/// (0.5 m, 0.1 rad, 0.5 m/s) and it drives forward. Replanning from it instead of from the
+/// measured state keeps the controller's tracking error out of the planner's start: a start
+/// with the ego's lagging curvature in a turn made the first step infeasible ("dynamics of d,
+/// step 0"), and each new plan inherited the last one's error (Werling et al., ICRA 2010, plan
+/// from the previous trajectory while the vehicle tracks it).
+std::optional<planners::EgoState> plannedStart(const Environment& env, const planners::EgoState& measured) {
+  const auto& pts = env.driving.points;
+  if (pts.size() < 2 || env.time < pts.front().time || env.time > pts.back().time) return std::nullopt;
+  std::size_t i = 0;
+  while (i + 2 < pts.size() && pts[i + 1].time <= env.time) ++i;
+  const auto& a = pts[i];
+  const auto& b = pts[i + 1];
+  const double u = std::clamp((env.time - a.time) / std::max(1e-9, b.time - a.time), 0.0, 1.0);
+  planners::EgoState q;
+  q.position = a.position + u * (b.position - a.position);
+  q.heading = a.heading + u * std::remainder(b.heading - a.heading, 2.0 * std::numbers::pi);
+  q.speed = a.speed + u * (b.speed - a.speed);
+  q.acceleration = a.acceleration + u * (b.acceleration - a.acceleration);
+  q.curvature = a.curvature + u * (b.curvature - a.curvature);
+  q.time = env.time;
+  if (a.speed < 0.0 || b.speed < 0.0) return std::nullopt;  // a reverse (parking) trajectory
+  if ((q.position - measured.position).norm() > 0.5) return std::nullopt;
+  if (std::abs(std::remainder(q.heading - measured.heading, 2.0 * std::numbers::pi)) > 0.1) return std::nullopt;
+  if (std::abs(q.speed - measured.speed) > 0.5) return std::nullopt;
+  return q;
+}
+
 }  // namespace
 
 double outsideCorridor(const Environment& env, const geometry::Corridor& corridor) {
+  return outsideCorridor(env, env.ego.pose, corridor);
+}
+
+double outsideCorridor(const Environment& env, const geometry::Pose2& pose, const geometry::Corridor& corridor) {
   if (corridor.reference.size() < 2) return 0.0;
   // The planner's footprint model: equal circles along the ego's axis (planners/types.hpp).
   const auto& v = env.vehicle.limits;
   const int n = std::max(1, v.coveringCircles);
   const double segment = v.length / n;
   const double radius = std::hypot(0.5 * segment, 0.5 * v.width);
-  const double c = std::cos(env.ego.pose.yaw), sn = std::sin(env.ego.pose.yaw);
+  const double c = std::cos(pose.yaw), sn = std::sin(pose.yaw);
   double worst = 0.0;
   for (int k = 0; k < n; ++k) {
     const double offset = -0.5 * v.length + segment * (k + 0.5);
-    const Point2 centre = env.ego.pose.position + Point2{c, sn} * offset;
+    const Point2 centre = pose.position + Point2{c, sn} * offset;
     const auto p = corridor.reference.project(centre);
     // A circle behind the corridor's start (the ego just past the start of its lanelet: the
     // corridor begins there) projects onto the start point, and its distance is no lateral
@@ -104,15 +138,24 @@ void CorridorPlanning::plan(const Environment& env, Command& command) {
   // emergency brake at -9 m/s^2, a curvature beyond the limit while off the path), and a start it
   // cannot satisfy would make every solve infeasible at step 0.
   planners::EgoState start = env.plannerEgo();
+  // The planner's point is the footprint's centre, and its heading the direction that point
+  // moves in. In a turn that is not the body's yaw: the centre, wheelbase/2 ahead of the rear
+  // axle, moves at the slip angle asin(kappa L / 2) to it (0.2 rad in a junction's turn, which
+  // the planner read as a heading error that put the front circle over the bound: no plan).
+  start.heading += std::asin(std::clamp(0.5 * start.curvature * env.vehicle.wheelbase, -0.99, 0.99));
+  const auto planned = plannedStart(env, start);
+  if (planned) start = *planned;
   const auto& limits = env.vehicle.limits;
   start.acceleration = std::clamp(start.acceleration, limits.minAcceleration, limits.maxAcceleration);
   start.curvature = std::clamp(start.curvature, -limits.maxCurvature, limits.maxCurvature);
   start.speed = std::clamp(start.speed, 0.0, limits.maxSpeed);
   // The footprint must start inside the corridor (the planner's bounds are hard from the first
-  // step on): an ego that is not, is told so at once instead of after a failed solve.
-  if (const auto outside = outsideCorridor(env, cc.corridor); outside > 0.2) {
+  // step on): a start that is not is told so at once instead of after a failed solve. The start
+  // is the planned state when the ego tracks it (the controller closes the rest).
+  const geometry::Pose2 startPose{{start.position.x(), start.position.y()}, start.heading};
+  if (const auto outside = outsideCorridor(env, startPose, cc.corridor); outside > 0.2) {
     char why[96];
-    std::snprintf(why, sizeof why, "the ego is %.2f m outside its corridor", outside);
+    std::snprintf(why, sizeof why, "the %s is %.2f m outside its corridor", planned ? "planned state" : "ego", outside);
     command.plan.message = why;
     command.plan.status = "not planned";
     return;

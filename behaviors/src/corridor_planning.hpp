@@ -18,6 +18,8 @@ namespace arbiter::behaviors::detail {
 /// How far (m) the ego's footprint (the planner's covering circles) sticks out of the corridor's
 /// bounds now; 0 or less when it is inside.
 double outsideCorridor(const Environment& env, const geometry::Corridor& corridor);
+/// The same for the ego's footprint at `pose`.
+double outsideCorridor(const Environment& env, const geometry::Pose2& pose, const geometry::Corridor& corridor);
 
 class CorridorPlanning {
  public:

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <numbers>
 
 #include "arbiter/behaviors/driving_behaviors.hpp"
 #include "arbiter/behaviors/situation.hpp"
@@ -43,6 +45,21 @@ bool parkingPoseFree(const Environment& env, double x, double y, double yaw, con
   const geometry::OrientedBox box{{x, y}, yaw, env.vehicle.length() + 2 * kMargin, env.vehicle.width() + 2 * kMargin};
   const auto& map = env.map->map();
   const auto& locator = env.map->locator();
+  // Lanes are free only in the ego's direction of travel: a manoeuvre into a lot beside the road
+  // stays on its own carriageway (through the oncoming lanes it swung 9 m across the road and
+  // blocked the oncoming traffic, which then blocked it). Off a lane (in a lot) any lane counts.
+  std::optional<double> travelHeading;
+  if (env.egoLanelet) {
+    if (const auto* d = map.directed(*env.egoLanelet); d != nullptr && d->centre.size() >= 2) {
+      travelHeading = d->centre.headingAt(d->centre.project(env.ego.pose.position).s);
+    }
+  }
+  const auto laneFree = [&](const geometry::Lanelet& l, Point2 p) {
+    if (!l.vehicleAccess) return false;
+    if (!travelHeading || !l.oneWay || l.centre.size() < 2) return true;
+    const double h = l.centre.headingAt(l.centre.project(p).s);
+    return std::abs(geometry::normalizeAngle(h - *travelHeading)) < 0.5 * std::numbers::pi;
+  };
   const auto corners = box.corners();
   std::vector<Point2> probes(corners.begin(), corners.end());
   for (std::size_t i = 0; i < 4; ++i) probes.push_back(geometry::lerp(corners[i], corners[(i + 1) % 4], 0.5));
@@ -58,7 +75,7 @@ bool parkingPoseFree(const Environment& env, double x, double y, double yaw, con
     if (!free) {
       for (const Id id : locator.containing(p)) {
         const auto* l = map.lanelet(id);
-        if (l != nullptr && l->vehicleAccess) {
+        if (l != nullptr && laneFree(*l, p)) {
           free = true;
           break;
         }
