@@ -16,6 +16,7 @@ arbiter_module(geometry SOURCES
   src/osm.cpp
   src/projection.cpp
   src/lanelet2_loader.cpp
+  src/lanelet_cleaning.cpp
   src/commonroad_loader.cpp
   src/load.cpp
   src/routing.cpp

@@ -8,6 +8,7 @@
 #include <unordered_set>
 
 #include "arbiter/geometry/commonroad.hpp"
+#include "lanelet_cleaning.hpp"
 #include "xml_util.hpp"
 
 namespace arbiter::geometry {
@@ -497,6 +498,7 @@ class CommonRoadReader {
     }
     l.left = left->polyline;
     l.right = right->polyline;
+    for (std::string& w : detail::cleanLaneletBounds(l)) warn(n, "lanelet", *id, std::move(w));
     l.centre = centreline(l.left, l.right);
     // CommonRoad bounds belong to their lanelet; give them line string ids of their own.
     l.leftBoundId = ++maxId_;

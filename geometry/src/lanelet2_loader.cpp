@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "arbiter/geometry/lanelet2.hpp"
+#include "lanelet_cleaning.hpp"
 #include "vehicle_rules.hpp"
 #include "xml_util.hpp"
 
@@ -63,27 +64,6 @@ double signedArea(const std::vector<Point2>& ring) {
     area += cross(ring[i], ring[(i + 1) % ring.size()]);
   }
   return 0.5 * area;
-}
-
-/// The first two non-adjacent segments of a polyline that cross each other (both strictly on
-/// either side of the other), if any. Quadratic, but bounds have tens of vertices.
-std::optional<std::pair<std::size_t, std::size_t>> firstSelfCrossing(const std::vector<Point2>& pts) {
-  const auto orient = [](Point2 a, Point2 b, Point2 c) { return cross(b - a, c - a); };
-  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
-    const Point2 a = pts[i], b = pts[i + 1];
-    for (std::size_t j = i + 2; j + 1 < pts.size(); ++j) {
-      const Point2 c = pts[j], d = pts[j + 1];
-      if (std::max(a.x, b.x) < std::min(c.x, d.x) || std::max(c.x, d.x) < std::min(a.x, b.x) ||
-          std::max(a.y, b.y) < std::min(c.y, d.y) || std::max(c.y, d.y) < std::min(a.y, b.y)) {
-        continue;
-      }
-      const double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
-      if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0))) {
-        return std::pair{i, j};
-      }
-    }
-  }
-  return std::nullopt;
 }
 
 class Lanelet2Builder {
@@ -213,7 +193,7 @@ class Lanelet2Builder {
       return nullptr;
     }
     if (crossingChecked_.insert(found->ref).second) {
-      if (const auto crossing = firstSelfCrossing(line.points())) {
+      if (const auto crossing = detail::firstSelfCrossing(line.points())) {
         warning("lanelet", r.id, std::string(role) + " bound way " + std::to_string(found->ref) +
                                      " crosses itself (its segments " + std::to_string(crossing->first + 1) +
                                      " and " + std::to_string(crossing->second + 1) + ")");
@@ -298,6 +278,7 @@ class Lanelet2Builder {
       l.leftInverted = !l.leftInverted;
       l.rightInverted = true;
     }
+    for (std::string& w : detail::cleanLaneletBounds(l)) warning("lanelet", r.id, std::move(w));
     l.centre = centreline(l.left, l.right);
     builder_.addLanelet(std::move(l));
   }

@@ -34,7 +34,7 @@ std::optional<LaneletRef> Route::next(const LaneletMap& map, LaneletRef ref) con
 
 RoutingGraph::RoutingGraph(const LaneletMap& map, RoutingCosts costs) : map_(map), costs_(costs) {
   for (const DirectedLanelet& d : map.directedLanelets()) {
-    if (!d.lanelet->vehicleAccess) continue;
+    if (!d.lanelet->vehicleAccess || d.lanelet->degenerate) continue;
     index_.emplace(d.ref, nodes_.size());
     nodes_.push_back(d.ref);
   }

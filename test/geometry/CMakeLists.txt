@@ -24,3 +24,7 @@ add_test(NAME geometry_cli_map_error_flood
 # --lenient loads what can be used and names every element it leaves out, as a warning.
 add_test(NAME geometry_cli_map_lenient
   COMMAND sh -c "out=$($<TARGET_FILE:arbiter> map info --lenient ${CMAKE_CURRENT_SOURCE_DIR}/data/broken/missing_node.osm 2>&1); code=$?; echo \"$out\"; [ $code -eq 0 ] && echo \"$out\" | grep -q 'warning: way 10: refers to missing node 99 (left out)' && echo \"$out\" | grep -q 'warning: lanelet 100: .* (left out)' && echo \"$out\" | grep -q '\"left_out\": 2'")
+# Degenerate bounds are warned in map info and left out of routing, never silently; a Lanelet2
+# bound of zero length is an error (left out and named with --lenient).
+add_test(NAME geometry_cli_map_degenerate_bounds
+  COMMAND sh -c "out=$($<TARGET_FILE:arbiter> map info --lenient ${CMAKE_CURRENT_SOURCE_DIR}/data/degenerate.osm --origin 49.0005,8.4005 2>&1); code=$?; echo \"$out\"; [ $code -eq 0 ] && echo \"$out\" | grep -q 'warning: lanelet 1002: its bounds cross each other' && echo \"$out\" | grep -q 'warning: lanelet 1003: right bound way 107 has zero length.*(left out)' && echo \"$out\" | grep -q '\"left_out\": 1'")

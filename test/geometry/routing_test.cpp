@@ -18,6 +18,8 @@
 namespace arbiter::geometry {
 namespace {
 
+using test::corpus;
+
 // Right lane 1000, 1001, 1002 (then the two-way 1020), left lane 1010, 1011, 1012; the centre
 // line is dashed along the first two segments and solid along the third.
 class geometry_TwoLanes : public ::testing::Test {
@@ -208,6 +210,82 @@ TEST(geometry_ExampleMap, LocatesEveryVehicleLaneletAtItsCentre) {
   EXPECT_EQ(located, vehicle);
 }
 
+
+// test/geometry/data/degenerate.osm (see its header comment).
+TEST(geometry_DegenerateLanelets, AreCleanedOrWarnedAndNeverRoutedSilently) {
+  // A Lanelet2 bound of zero length is an error (strict loading refuses the file), so the
+  // file is loaded leniently: 1003 is left out and named.
+  EXPECT_THROW(loadLanelet2(corpus("degenerate.osm"), UtmProjector({49.0005, 8.4005})), MapLoadError);
+  LoadOptions lenient;
+  lenient.strict = false;
+  const MapLoadResult r = loadLanelet2(corpus("degenerate.osm"), UtmProjector({49.0005, 8.4005}), lenient);
+  auto issue = [&](LoadIssue::Severity severity, Id id, const std::string& text) {
+    return std::any_of(r.issues.begin(), r.issues.end(), [&](const LoadIssue& i) {
+      return i.severity == severity && i.id == id && i.message.find(text) != std::string::npos;
+    });
+  };
+  auto warned = [&](Id id, const std::string& text) { return issue(LoadIssue::Severity::Warning, id, text); };
+  const LaneletMap& map = r.map;
+  // The hook at the start of 1000's left bound is dropped; the lanelet stays usable.
+  EXPECT_TRUE(warned(1000, "dropped the first point of its left bound"));
+  EXPECT_EQ(map.laneletAt(1000).left.size(), 2u);
+  EXPECT_FALSE(map.laneletAt(1000).degenerate);
+  // The bowtie and the zero-length bound are named and kept out of routing.
+  EXPECT_TRUE(warned(1002, "bounds cross each other"));
+  EXPECT_TRUE(map.laneletAt(1002).degenerate);
+  EXPECT_TRUE(issue(LoadIssue::Severity::Error, 1003, "right bound way 107 has zero length"));
+  EXPECT_EQ(map.lanelet(1003), nullptr);
+  const RoutingGraph graph(map);
+  EXPECT_TRUE(graph.routable({1000, false}));
+  EXPECT_FALSE(graph.routable({1002, false}));
+  EXPECT_TRUE(graph.route({1000, false}, {1001, false}));
+  // Containment stays defined on what could not be cleaned (even-odd: the bowtie's two wings),
+  // and in a Debug build CGAL's simplicity precondition is not hit.
+  const LaneletLocator locator(map);
+  EXPECT_TRUE(locator.isSimple(1000));
+  EXPECT_FALSE(locator.isSimple(1002));
+  const Point2 leftWing = lerp(map.laneletAt(1002).left.front(), map.laneletAt(1002).right.front(), 0.5) + Point2{5.0, 0.0};
+  EXPECT_EQ(locator.containing(leftWing), std::vector<Id>{1002});
+  const Point2 aboveCrossing = lerp(map.laneletAt(1002).left.pointAt(20.0), map.laneletAt(1002).right.pointAt(20.0), 0.5) + Point2{0.0, 1.25};
+  EXPECT_TRUE(locator.containing(aboveCrossing).empty());
+}
+
+TEST(geometry_DegenerateLanelets, CommonRoadBoundsAreCleanedToo) {
+  // test/geometry/data/cr_degenerate.xml (see its header comment).
+  const Scenario s = loadCommonRoad(corpus("cr_degenerate.xml"));
+  auto warned = [&](Id id, const std::string& text) {
+    return std::any_of(s.issues.begin(), s.issues.end(), [&](const LoadIssue& i) {
+      return i.severity == LoadIssue::Severity::Warning && i.id == id && i.message.find(text) != std::string::npos;
+    });
+  };
+  EXPECT_TRUE(warned(2, "left bound crosses itself (its segments 1 and 3); the lanelet is left out of routing"));
+  EXPECT_TRUE(s.map.laneletAt(2).degenerate);
+  EXPECT_EQ(s.map.laneletAt(2).left.size(), 5u);  // a loop is not cut: the lanelet is not moved
+  EXPECT_TRUE(warned(3, "dropped the last point of its right bound"));
+  EXPECT_FALSE(s.map.laneletAt(3).degenerate);
+  EXPECT_EQ(s.map.laneletAt(3).right.size(), 2u);
+  const RoutingGraph graph(s.map);
+  EXPECT_FALSE(graph.routable({2, false}));
+  EXPECT_TRUE(graph.routable({3, false}));
+  EXPECT_FALSE(graph.route({1, false}, {3, false}));  // only through the degenerate 2
+  EXPECT_TRUE(LaneletLocator(s.map).isSimple(3));
+}
+
+TEST(geometry_ExampleMap, ItsOneNonSimpleLaneletIsCleanedAtLoad) {
+  const auto path = test::sharedData("lanelet2/mapping_example.osm");
+  ARBITER_REQUIRE_DATA(path);
+  const MapLoadResult r = loadLanelet2(path, UtmProjector());
+  // 45566's left bound starts with a point behind its start edge, so its outline crossed itself.
+  const auto it = std::find_if(r.issues.begin(), r.issues.end(), [](const LoadIssue& i) { return i.id == 45566; });
+  ASSERT_NE(it, r.issues.end());
+  EXPECT_EQ(it->severity, LoadIssue::Severity::Warning);
+  EXPECT_NE(it->message.find("dropped the first point of its left bound"), std::string::npos) << it->message;
+  const LaneletLocator locator(r.map);
+  for (const Lanelet& l : r.map.lanelets()) {
+    EXPECT_TRUE(locator.isSimple(l.id)) << l.id;
+    EXPECT_FALSE(l.degenerate) << l.id;
+  }
+}
 
 TEST(geometry_ExampleMap, RouteAndCorridorsOfLanelet2sTutorial) {
   // Lanelet2's routing tutorial routes on this map from lanelet 4984315 to 2925017.

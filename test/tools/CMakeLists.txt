@@ -164,7 +164,7 @@ if(TARGET arbiter_geometry)
     ERROR "zero_length_bound.osm: error: lanelet 100: left bound way 10 has zero length"
     ARGS map info ${map_data}/zero_length_bound.osm)
   arbiter_cli_test(map_self_crossing_bound EXIT 0 OUTPUT "\"lanelets\""
-    ERROR "1 warning.*self_crossing_bound.osm: warning: lanelet 100: left bound way 10 crosses itself \\(its segments 1 and 3\\)"
+    ERROR "2 warning.*self_crossing_bound.osm: warning: lanelet 100: left bound way 10 crosses itself \\(its segments 1 and 3\\).*lanelet 100: left bound crosses itself .*left out of routing"
     ARGS map info ${map_data}/self_crossing_bound.osm)
 endif()
 

@@ -74,6 +74,9 @@ struct Lanelet {
   Polyline centre;
   std::vector<Id> regulatoryElements;
   std::optional<LaneletStopLine> stopLine;  ///< CommonRoad only
+  /// Its bounds could not be cleaned at load: a bound of zero length, or bounds that cross each
+  /// other. The loader warns, and the routing graph leaves it out (nothing routes through it).
+  bool degenerate = false;
   Attributes attributes;
 };
 
