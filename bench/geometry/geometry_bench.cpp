@@ -1,5 +1,5 @@
-// Hot paths of the geometry module: map load, ego-lanelet location, routing, corridor
-// construction, and one collision check of a 50-step trajectory against 20 predicted objects
+// Hot paths of the geometry module: map load, the traffic-rule index (built once per map),
+// ego-lanelet location, routing, corridor construction, and one collision check of a 50-step trajectory against 20 predicted objects
 // (target: under 100 us). Map benchmarks use the real Lanelet2 example map and skip without it.
 
 #include <benchmark/benchmark.h>
@@ -14,6 +14,7 @@
 #include "arbiter/geometry/lanelet2.hpp"
 #include "arbiter/geometry/locator.hpp"
 #include "arbiter/geometry/routing.hpp"
+#include "arbiter/geometry/traffic_rules.hpp"
 
 namespace geo = arbiter::geometry;
 
@@ -86,6 +87,29 @@ void BM_BuildLocator(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(geo::LaneletLocator(e->map));
 }
 BENCHMARK(BM_BuildLocator)->Unit(benchmark::kMicrosecond);
+
+/// The traffic-rule index is built once per map: stop lines, lights, conflicts (overlaps of
+/// every pair of lanelets whose boxes meet), priorities, crosswalks and intersections.
+void BM_TrafficRuleIndexExampleMap(benchmark::State& state) {
+  const Example* e = example();
+  if (e == nullptr) return state.SkipWithError("real data absent");
+  std::size_t conflicts = 0;
+  for (auto _ : state) {
+    const geo::TrafficRuleIndex index(e->map);
+    conflicts = 0;
+    for (const auto& r : index.lanelets()) conflicts += r.conflicts.size();
+    benchmark::DoNotOptimize(conflicts);
+  }
+  state.counters["conflicts"] = static_cast<double>(conflicts);
+}
+BENCHMARK(BM_TrafficRuleIndexExampleMap)->Unit(benchmark::kMillisecond);
+
+void BM_TrafficRuleIndexPeach(benchmark::State& state) {
+  if (!std::filesystem::exists(kPeach)) return state.SkipWithError("real data absent");
+  const geo::Scenario scenario = geo::loadCommonRoad(kPeach);
+  for (auto _ : state) benchmark::DoNotOptimize(geo::TrafficRuleIndex(scenario.map));
+}
+BENCHMARK(BM_TrafficRuleIndexPeach)->Unit(benchmark::kMillisecond);
 
 void BM_LocateEgo(benchmark::State& state) {
   const Example* e = example();
