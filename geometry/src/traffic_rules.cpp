@@ -333,6 +333,7 @@ class TrafficRuleBuilder {
     buildStopLines();
     buildOverlaps();
     buildIntersections();
+    moveImplicitStopsInsideIntersections();
     buildPriorities();
     for (LaneletRules& r : out_.rules) {
       std::sort(r.stopLines.begin(), r.stopLines.end(),
@@ -764,6 +765,23 @@ class TrafficRuleBuilder {
     out_.intersections.push_back(std::move(info));
   }
 
+  /// A stop line the map leaves implicit lies at the lanelet's end; on a lanelet inside an
+  /// intersection (maps put yield roles and lights on those too) that end lies past the
+  /// conflicts, so its start is taken instead.
+  void moveImplicitStopsInsideIntersections() {
+    for (LaneletRules& r : out_.rules) {
+      if (!r.intersection) continue;
+      const DirectedLanelet& d = map_.directedAt(r.lanelet);
+      for (StopLine& stop : r.stopLines) {
+        if (!stop.atLaneletEnd) continue;
+        stop.atLaneletEnd = false;
+        stop.atLaneletStart = true;
+        stop.s = 0.0;
+        stop.line = Polyline({d.left.front(), d.right.front()});
+      }
+    }
+  }
+
   // --- Approaches and turns ------------------------------------------------------------------
   /// The declared turn: CommonRoad successorsLeft/Right/Straight (of this lanelet or of the
   /// intersection lanelets it continues), or a Lanelet2 turn_direction tag.
@@ -804,13 +822,14 @@ class TrafficRuleBuilder {
   }
 
   // --- Priorities ----------------------------------------------------------------------------
-  /// Collects what one lanelet says about its intersection; true if it says anything.
-  bool gather(LaneletRef ref, Approach& a) const {
+  /// What one lanelet says about its intersection, added to a; which kinds it says (kFound*).
+  static constexpr int kLights = 1, kRoles = 2, kAllWayStops = 4, kSigns = 8, kIncoming = 16;
+  int gather(LaneletRef ref, Approach& a) const {
     const Lanelet& l = *map_.directedAt(ref).lanelet;
-    bool found = false;
+    int found = 0;
     for (Id id : lightsOf(l)) {
       if (std::find(a.lights.begin(), a.lights.end(), id) == a.lights.end()) a.lights.push_back(id);
-      found = true;
+      found |= kLights;
     }
     for (Id id : l.regulatoryElements) {
       const RegulatoryElement* e = map_.regulatoryElement(id);
@@ -820,15 +839,15 @@ class TrafficRuleBuilder {
         if (member(*e, "right_of_way", l.id)) a.roles.push_back({id, true, fallback});
         else if (member(*e, "yield", l.id)) a.roles.push_back({id, false, fallback});
         else continue;
-        found = true;
+        found |= kRoles;
       } else if (e->kind == RegulatoryElement::Kind::AllWayStop) {
         a.allWayStops.push_back(id);
-        found = true;
+        found |= kAllWayStops;
       } else if (e->kind == RegulatoryElement::Kind::TrafficSign) {
         const auto m = meaningOf(*e);
         if (m == detail::SignMeaning::None) continue;
         mergeSign(a, m, id);
-        found = true;
+        found |= kSigns;
       }
     }
     if (l.stopLine) {
@@ -837,7 +856,7 @@ class TrafficRuleBuilder {
           const auto m = meaningOf(*e);
           if (m != detail::SignMeaning::None) {
             mergeSign(a, m, sign);
-            found = true;
+            found |= kSigns;
           }
         }
       }
@@ -845,14 +864,19 @@ class TrafficRuleBuilder {
     if (const auto it = incomingOf_.find(l.id); it != incomingOf_.end() && !ref.inverted) {
       a.intersection = it->second.first;
       a.incoming = it->second.second;
-      found = true;
+      found |= kIncoming;
     }
     return found;
   }
 
-  /// The approach of a lanelet: the rules of the nearest lanelets behind it (itself first, then
-  /// its predecessors, breadth first up to approachDistance metres back) that say anything, the
-  /// heading with which it enters and how it turns.
+  /// The approach of a lanelet: what the lanelets behind it say, the heading with which it
+  /// enters and how it turns. Inside an intersection the search runs back through the
+  /// intersection's lanelets to the first ones outside it (its incoming lanelets) and no
+  /// further, and each kind of rule (lights, right-of-way roles, all-way stops, signs, the
+  /// CommonRoad incoming) comes from the nearest lanelets that have it: maps put lights on the
+  /// approach and right-of-way elements on the intersection lanelets, or the other way round.
+  /// Outside intersections the nearest lanelets behind it (itself first) that say anything
+  /// decide. Never more than approachDistance metres back.
   const Approach& approach(LaneletRef ref) {
     if (const auto it = approaches_.find(ref); it != approaches_.end()) return it->second;
     Approach a;
@@ -860,29 +884,53 @@ class TrafficRuleBuilder {
       a.intersection = it->second.intersection;
       a.incoming = it->second.incoming;
     }
+    const std::optional<Id> inside = rules(ref).intersection;
     std::vector<std::pair<LaneletRef, double>> level{{ref, 0.0}};  // lanelet, metres behind ref's start
     std::set<LaneletRef> seen{ref};
-    std::optional<LaneletRef> found;
-    while (!level.empty() && !found) {
+    int found = 0;
+    std::optional<LaneletRef> foundAt;   // outside intersections: where the rules came from
+    std::optional<LaneletRef> entry;     // inside: the first incoming lanelet reached
+    while (!level.empty()) {
+      Approach here;
+      int said = 0;
       for (const auto& [l, behind] : level) {
-        if (gather(l, a) && !found) found = l;
+        const int s = gather(l, here);
+        if (s != 0 && !foundAt) foundAt = l;
+        said |= s;
       }
-      if (found) break;
+      const int fresh = said & ~found;
+      if (fresh & kLights) a.lights = here.lights;
+      if (fresh & kRoles) a.roles = here.roles;
+      if (fresh & kAllWayStops) a.allWayStops = here.allWayStops;
+      if (fresh & kSigns) {
+        a.sign = here.sign;
+        a.signSource = here.signSource;
+      }
+      if ((fresh & kIncoming) && a.incoming == nullptr) {
+        a.intersection = here.intersection;
+        a.incoming = here.incoming;
+      }
+      found |= said;
+      if (!inside && found != 0) break;
       std::vector<std::pair<LaneletRef, double>> next;
       for (const auto& [l, behind] : level) {
+        // Inside: only the intersection's own lanelets lead further back.
+        if (inside && rules(l).intersection != inside) continue;
         for (const LaneletRef& p : map_.directedAt(l).predecessors) {
           const double further = behind + map_.directedAt(p).centre.length();
-          if (further <= options_.approachDistance && seen.insert(p).second) next.emplace_back(p, further);
+          if (further > options_.approachDistance || !seen.insert(p).second) continue;
+          if (inside && rules(p).intersection != inside && !entry) entry = p;
+          next.emplace_back(p, further);
         }
       }
       level = std::move(next);
     }
-    // Entering heading: where the approach lanelet ends (the stop line), else where the chain of
-    // intersection lanelets starts.
-    const bool approachBehind = found && *found != ref;
-    a.heading = approachBehind ? headingNear(map_.directedAt(*found).centre, false)
-                               : headingNear(map_.directedAt(chainBack(ref).back()).centre, true);
-    if (rules(ref).intersection) {
+    // Entering heading: where the approach ends (the incoming lanelet, or the lanelet whose
+    // rules were found), else where the chain of intersection lanelets starts.
+    const std::optional<LaneletRef> approachLanelet = inside ? entry : (foundAt && *foundAt != ref ? foundAt : std::nullopt);
+    a.heading = approachLanelet ? headingNear(map_.directedAt(*approachLanelet).centre, false)
+                                : headingNear(map_.directedAt(chainBack(ref).back()).centre, true);
+    if (inside) {
       if (const auto declared = declaredTurn(ref)) {
         a.turn = *declared;
       } else {

@@ -571,10 +571,13 @@ TEST(geometry_TrafficRulesBuilt, AllWayStopElementMakesBothStop) {
   EXPECT_NEAR(c->ours.min, 18.25, 0.02);
   EXPECT_NEAR(c->ours.max, 21.75, 0.02);
   for (const Id id : {1, 2}) {
+    // No ref_line, and the lanelets are the crossing ones themselves: they stop at their start,
+    // before the conflict (their end lies past it).
     const auto& stops = index.at({id, false}).stopLines;
     ASSERT_EQ(stops.size(), 1u);
     EXPECT_EQ(stops.front().reason, StopReason::AllWayStop);
-    EXPECT_TRUE(stops.front().atLaneletEnd);  // no ref_line
+    EXPECT_TRUE(stops.front().atLaneletStart);
+    EXPECT_DOUBLE_EQ(stops.front().s, 0.0);
   }
   // A derived intersection of the two.
   ASSERT_EQ(index.intersections().size(), 1u);
@@ -616,6 +619,78 @@ TEST(geometry_TrafficRulesBuilt, RightOfWayElementDecidesAndItsRefLineStopsTheYi
   EXPECT_TRUE(index.at({1, false}).stopLines.empty());  // the priority lane does not stop
   EXPECT_TRUE(index.at({3, false}).conflicts.empty());
   EXPECT_FALSE(index.at({3, false}).intersection);
+}
+
+/// Two straight lanelets a -> b in a row, sharing their junction's point ids (so that b is a's
+/// successor).
+void laneInRow(MapBuilder& builder, Id first, Id second, Point2 from, Point2 mid, Point2 to,
+               std::vector<Id> firstRules, std::vector<Id> secondRules) {
+  const Lanelet a = straightLanelet(builder, first, from, mid, std::move(firstRules));
+  Lanelet b;
+  b.id = second;
+  b.subtype = "road";
+  b.speedLimit = 50.0 / 3.6;
+  const Point2 dir = (to - mid) * (1.0 / distance(mid, to));
+  const Point2 left{-dir.y * 1.75, dir.x * 1.75};
+  b.left = Polyline({mid + left, to + left});
+  b.right = Polyline({mid - left, to - left});
+  b.centre = centreline(b.left, b.right);
+  b.leftBoundId = second * 10 + 1;
+  b.rightBoundId = second * 10 + 2;
+  // The junction's point ids are a's end points.
+  for (const auto& [boundId, line, startId] : {std::tuple{b.leftBoundId, b.left, a.leftBoundId * 10 + 1},
+                                               std::tuple{b.rightBoundId, b.right, a.rightBoundId * 10 + 1}}) {
+    LineString ls;
+    ls.id = boundId;
+    ls.polyline = line;
+    ls.pointIds = {startId, boundId * 10 + 1};
+    builder.addLineString(ls);
+  }
+  b.regulatoryElements = std::move(secondRules);
+  builder.addLanelet(b);
+}
+
+TEST(geometry_TrafficRulesBuilt, EachKindOfRuleIsSearchedOnItsOwnAlongTheApproach) {
+  // Light 800 stands on the approach lanelets 1 and 3; the (fallback) right-of-way element 801
+  // is put on the intersection lanelets 2 and 4 themselves, as the embedded town does. Both
+  // must be found for the conflict of 2 and 4.
+  MapBuilder builder("built", "lanelet2");
+  RegulatoryElement light;
+  light.id = 800;
+  light.kind = RegulatoryElement::Kind::TrafficLight;
+  builder.addRegulatoryElement(light);
+  RegulatoryElement light2 = light;
+  light2.id = 802;
+  builder.addRegulatoryElement(light2);
+  RegulatoryElement row;
+  row.id = 801;
+  row.kind = RegulatoryElement::Kind::RightOfWay;
+  row.members["right_of_way"] = {2};
+  row.members["yield"] = {4};
+  row.attributes["fallback"] = "yes";
+  builder.addRegulatoryElement(row);
+  laneInRow(builder, 1, 2, {-40, 0}, {-10, 0}, {10, 0}, {800}, {801});
+  laneInRow(builder, 3, 4, {0, -40}, {0, -10}, {0, 10}, {802}, {801});
+  const LaneletMap map = builder.build(true);
+  ASSERT_EQ(map.directedAt({1, false}).successors, (std::vector<LaneletRef>{{2, false}}));
+  const TrafficRuleIndex index(map);
+  expectConsistent(map, index);
+  const Conflict* c = conflictWith(index.at({4, false}), 2);
+  ASSERT_NE(c, nullptr);
+  EXPECT_EQ(c->priority.who, RightOfWay::BySignal);
+  EXPECT_EQ(c->ourLights, std::vector<Id>{802});
+  EXPECT_EQ(c->theirLights, std::vector<Id>{800});
+  EXPECT_EQ(c->lightsOff, (Priority{RightOfWay::Theirs, PriorityBasis::RightOfWayElement, 801}));
+  // 4 yields (when the lights are off) with no ref_line: inside the intersection, the stop line
+  // of the yield lanelet is its start (its end lies past the conflict).
+  const auto& stops = index.at({4, false}).stopLines;
+  ASSERT_EQ(stops.size(), 1u);
+  EXPECT_EQ(stops.front().reason, StopReason::Yield);
+  EXPECT_TRUE(stops.front().fallback);
+  EXPECT_DOUBLE_EQ(stops.front().s, 0.0);
+  EXPECT_FALSE(stops.front().atLaneletEnd);
+  EXPECT_TRUE(stops.front().atLaneletStart);
+  EXPECT_LT(stops.front().s, c->ours.min);
 }
 
 TEST(geometry_TrafficRulesBuilt, NeighboursAndSuccessorsThatTouchAreNoConflicts) {

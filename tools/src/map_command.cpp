@@ -246,6 +246,7 @@ nlohmann::ordered_json laneletRulesJson(const geo::LaneletRules& r) {
       nlohmann::ordered_json x{{"s", round2(s.s)}, {"reason", geo::toString(s.reason)}, {"source", s.source}};
       if (s.trafficLight) x["traffic_light"] = *s.trafficLight;
       if (s.atLaneletEnd) x["at_lanelet_end"] = true;
+      if (s.atLaneletStart) x["at_lanelet_start"] = true;
       if (s.fallback) x["fallback"] = true;
       stops.push_back(x);
     }

@@ -53,9 +53,13 @@ struct StopLine {
   /// What makes it: the regulatory element (Lanelet2), the sign or light (CommonRoad), or the
   /// lanelet itself for a CommonRoad <stopLine> without references.
   Id source = 0;
-  bool atLaneletEnd = false;  ///< the map gives no line, the lanelet's end is the stop line
+  /// The map gives no line: the lanelet's end is the stop line (Lanelet2's and CommonRoad's
+  /// default), or, for a lanelet inside an intersection, its start: its end lies past the
+  /// conflicts it has to stop before.
+  bool atLaneletEnd = false;
   /// Applies only while the traffic lights are out of order (Lanelet2 fallback=yes).
   bool fallback = false;
+  bool atLaneletStart = false;  ///< see atLaneletEnd
 };
 
 /// A traffic light (a signal group): every lanelet that stops at it sees the same colour.
