@@ -33,35 +33,32 @@ MapFormat detectFormat(const std::filesystem::path& path) {
   throw MapLoadError({{LoadIssue::Severity::Error, path.string(), "", std::nullopt, problem, line}});
 }
 
-LoadedMap loadMap(const std::filesystem::path& path, const Projector& projector,
-                  const LoadOptions& options) {
+namespace {
+/// Either format; loadLanelet2 says how a Lanelet2 file is projected.
+template <typename LoadLanelet2>
+LoadedMap load(const std::filesystem::path& path, const LoadOptions& options, LoadLanelet2&& loadLanelet2) {
   LoadedMap loaded;
   loaded.format = detectFormat(path);
   if (loaded.format == MapFormat::CommonRoad) {
     loaded.scenario = loadCommonRoad(path, options);
     loaded.issues = loaded.scenario->issues;
   } else {
-    MapLoadResult result = loadLanelet2(path, projector, options);
+    MapLoadResult result = loadLanelet2();
     loaded.lanelet2 = std::move(result.map);
     loaded.issues = std::move(result.issues);
     loaded.projection = result.projection;
   }
   return loaded;
 }
+}  // namespace
+
+LoadedMap loadMap(const std::filesystem::path& path, const Projector& projector,
+                  const LoadOptions& options) {
+  return load(path, options, [&] { return loadLanelet2(path, projector, options); });
+}
 
 LoadedMap loadMap(const std::filesystem::path& path, const LoadOptions& options) {
-  LoadedMap loaded;
-  loaded.format = detectFormat(path);
-  if (loaded.format == MapFormat::CommonRoad) {
-    loaded.scenario = loadCommonRoad(path, options);
-    loaded.issues = loaded.scenario->issues;
-  } else {
-    MapLoadResult result = loadLanelet2(path, options);
-    loaded.lanelet2 = std::move(result.map);
-    loaded.issues = std::move(result.issues);
-    loaded.projection = result.projection;
-  }
-  return loaded;
+  return load(path, options, [&] { return loadLanelet2(path, options); });
 }
 
 MapSummary summarize(const LoadedMap& loaded) {
