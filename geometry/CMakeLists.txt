@@ -18,6 +18,7 @@ arbiter_module(geometry SOURCES
   src/lanelet2_loader.cpp
   src/lanelet_cleaning.cpp
   src/commonroad_loader.cpp
+  src/goal.cpp
   src/load.cpp
   src/routing.cpp
   src/corridor.cpp

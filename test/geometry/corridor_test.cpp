@@ -100,7 +100,11 @@ INSTANTIATE_TEST_SUITE_P(SharedMaps, geometry_CorridorsOnRealMaps,
                          ::testing::Values("lanelet2/mapping_example.osm", "commonroad/USA_US101-3_3_T-1.xml",
                                            "commonroad/USA_Peach-4_8_T-1.xml", "commonroad/FRA_Anglet-1_1_T-1.xml",
                                            "commonroad/ZAM_Tjunction-1_23_T-1.xml",
-                                           "commonroad/ZAM_Tjunction-1_24_T-1.xml"),
+                                           "commonroad/ZAM_Tjunction-1_24_T-1.xml",
+                                           // Not in ../shared/data; from commonroad-io's test scenarios
+                                           // where a user has them (ARBITER_SHARED_DATA).
+                                           "commonroad/USA_Lanker-1_1_T-1.xml", "commonroad/DEU_A9-3_1_T-1.xml",
+                                           "commonroad/ARG_Carcarana-4_5_T-1.xml"),
                          [](const ::testing::TestParamInfo<const char*>& param) {
                            std::string name = std::filesystem::path(param.param).stem().string();
                            for (char& c : name) {

@@ -304,6 +304,174 @@ TEST(geometry_CommonRoadDetails, SetBasedStatesTakeTheCentreAndKeepTheSet) {
   EXPECT_DOUBLE_EQ(toPredictedObject(s.obstacles[1], s.timeStep).length, 4.0);
 }
 
+// Files from commonroad-io's test scenarios that ../shared/data does not hold: they run where
+// a user's own copy is given (ARBITER_SHARED_DATA) and skip elsewhere.
+
+TEST(geometry_CommonRoadDetails, SetBasedScenarioOfTheA9Loads) {
+  // A valid 2018b file whose obstacles have rectangles as positions and intervals as
+  // orientation and velocity in every state; it used to be refused ("state has no exact
+  // position point").
+  const auto path = sharedData("commonroad/DEU_A9-3_1_T-1.xml");
+  ARBITER_REQUIRE_DATA(path);
+  const Scenario s = loadCommonRoad(path);
+  EXPECT_EQ(s.version, "2018b");
+  EXPECT_DOUBLE_EQ(s.timeStep, 0.2);
+  EXPECT_EQ(s.map.lanelets().size(), 32u);
+  EXPECT_EQ(s.obstacles.size(), 9u);
+  for (const Obstacle& o : s.obstacles) {
+    EXPECT_FALSE(o.initial.exact()) << "obstacle " << o.id;
+    EXPECT_FALSE(o.trajectory.empty()) << "obstacle " << o.id;
+  }
+  const auto it = std::find_if(s.obstacles.begin(), s.obstacles.end(), [](const Obstacle& o) { return o.id == 3536; });
+  ASSERT_NE(it, s.obstacles.end());
+  const ObstacleState& initial = it->initial;
+  ASSERT_EQ(initial.positionSet.size(), 1u);
+  EXPECT_EQ(initial.positionSet.front().kind, Shape::Kind::Rectangle);
+  EXPECT_NEAR(initial.position.x, 351.6643758281, 1e-9);
+  EXPECT_NEAR(initial.position.y, -5866.331045464546, 1e-9);
+  ASSERT_TRUE(initial.orientationSet);
+  EXPECT_NEAR(initial.orientation, 0.5 * (0.0011 + 0.0347), 1e-12);
+  ASSERT_TRUE(initial.velocitySet);
+  EXPECT_NEAR(initial.velocity, 0.5 * (27.0104 + 27.4908), 1e-12);
+  // The planning problem's initial state is exact; its goal is a time interval alone.
+  ASSERT_EQ(s.planningProblems.size(), 1u);
+  const PlanningProblem& p = s.planningProblems.front();
+  EXPECT_TRUE(p.initial.exact());
+  ASSERT_EQ(p.goals.size(), 1u);
+  EXPECT_EQ(p.goals.front().timeStep, (Interval{0.0, 30.0}));
+  EXPECT_TRUE(p.goals.front().lanelets.empty() && p.goals.front().areas.empty());
+  // Predictions see the sets: the box covers the car at every position and orientation of them.
+  const PredictedObject predicted = toPredictedObject(*it, s.timeStep);
+  EXPECT_GT(predicted.length, it->shape.length + 0.5);
+  EXPECT_GT(predicted.width, it->shape.width + 0.3);
+}
+
+TEST(geometry_CommonRoadDetails, CarcaranaHasItsTwentyFourIntersections) {
+  // Issue 14 counted 25; every version of this file in commonroad-io declares 24
+  // <intersection> elements with 92 incomings (grep agrees).
+  const auto path = sharedData("commonroad/ARG_Carcarana-4_5_T-1.xml");
+  ARBITER_REQUIRE_DATA(path);
+  const Scenario s = loadCommonRoad(path);
+  EXPECT_EQ(s.version, "2020a");
+  EXPECT_EQ(s.map.lanelets().size(), 368u);
+  const auto& intersections = s.map.intersections();
+  EXPECT_EQ(intersections.size(), 24u);
+  std::size_t incomings = 0;
+  for (const Intersection& i : intersections) {
+    EXPECT_GE(i.incomings.size(), 2u) << "intersection " << i.id;
+    for (const IntersectionIncoming& in : i.incomings) {
+      ++incomings;
+      EXPECT_FALSE(in.lanelets.empty()) << "incoming " << in.id;
+      for (Id l : in.lanelets) EXPECT_NE(s.map.lanelet(l), nullptr) << "incoming " << in.id << " lanelet " << l;
+    }
+  }
+  EXPECT_EQ(incomings, 92u);
+  std::size_t speedSigns = 0;
+  for (const RegulatoryElement& r : s.map.regulatoryElements()) speedSigns += r.kind == RegulatoryElement::Kind::TrafficSign ? 1 : 0;
+  EXPECT_EQ(speedSigns, 18u);
+}
+
+TEST(geometry_CommonRoadDetails, LankerLoadsStrictly) {
+  const auto path = sharedData("commonroad/USA_Lanker-1_1_T-1.xml");
+  ARBITER_REQUIRE_DATA(path);
+  const Scenario s = loadCommonRoad(path);
+  EXPECT_EQ(s.version, "2018b");
+  EXPECT_EQ(s.map.lanelets().size(), 91u);
+  EXPECT_EQ(s.obstacles.size(), 24u);
+}
+
+TEST(geometry_CommonRoadGoal, ExactStatesMeetEveryPropertyTheGoalGives) {
+  GoalState goal;
+  goal.timeStep = Interval{10.0, 20.0};
+  goal.velocity = Interval{5.0, 10.0};
+  goal.orientation = Interval{3.0, 3.5};  // across +-pi: 3.3 and -2.98 both lie in it
+  goal.areas.push_back(Shape{Shape::Kind::Rectangle, 10.0, 4.0, 0.0, Point2{50.0, 0.0}, 0.0, {}});
+  const LaneletMap none;
+  ObstacleState s;
+  s.timeStep = 15;
+  s.velocity = 7.0;
+  s.orientation = -2.98;
+  s.position = {54.9, 1.9};
+  EXPECT_EQ(matchGoal(goal, s, none), GoalMatch::Whole);
+  s.orientation = 3.3;
+  EXPECT_EQ(matchGoal(goal, s, none), GoalMatch::Whole);
+  ObstacleState late = s;
+  late.timeStep = 21;
+  EXPECT_EQ(matchGoal(goal, late, none), GoalMatch::No);
+  ObstacleState slow = s;
+  slow.velocity = 4.9;
+  EXPECT_EQ(matchGoal(goal, slow, none), GoalMatch::No);
+  ObstacleState turned = s;
+  turned.orientation = 0.0;
+  EXPECT_EQ(matchGoal(goal, turned, none), GoalMatch::No);
+  ObstacleState outside = s;
+  outside.position = {55.1, 0.0};
+  EXPECT_EQ(matchGoal(goal, outside, none), GoalMatch::No);
+  // A goal of time alone (DEU_A9-3_1_T-1.xml has one) holds anywhere within it.
+  const GoalState timeOnly{Interval{0.0, 30.0}, {}, {}, {}, {}};
+  EXPECT_EQ(matchGoal(timeOnly, outside, none), GoalMatch::Whole);
+}
+
+TEST(geometry_CommonRoadGoal, SetBasedStatesAreJudgedByTheirSets) {
+  GoalState goal;
+  goal.velocity = Interval{5.0, 10.0};
+  goal.orientation = Interval{-0.2, 0.2};
+  goal.areas.push_back(Shape{Shape::Kind::Circle, 0.0, 0.0, 3.0, Point2{0.0, 0.0}, 0.0, {}});
+  const LaneletMap none;
+  ObstacleState s;
+  s.position = {0.0, 0.0};
+  s.velocity = 7.0;
+  s.positionSet.push_back(Shape{Shape::Kind::Rectangle, 2.0, 1.0, 0.0, Point2{0.0, 0.0}, 0.3, {}});
+  s.velocitySet = Interval{6.0, 8.0};
+  s.orientationSet = Interval{-0.1, 0.1};
+  EXPECT_EQ(matchGoal(goal, s, none), GoalMatch::Whole);
+  // The value meets the goal, the set not wholly: each property on its own.
+  ObstacleState fast = s;
+  fast.velocitySet = Interval{4.0, 10.0};
+  EXPECT_EQ(matchGoal(goal, fast, none), GoalMatch::CentreOnly);
+  ObstacleState wide = s;
+  wide.orientationSet = Interval{-0.3, 0.3};
+  EXPECT_EQ(matchGoal(goal, wide, none), GoalMatch::CentreOnly);
+  // A set circle of 2.95 m lies inside the 3 m goal circle, but the 16-gon around it does not
+  // lie inside the 16-gon in the goal: conservatively not the whole set.
+  ObstacleState spread = s;
+  spread.positionSet.front() = Shape{Shape::Kind::Circle, 0.0, 0.0, 2.95, Point2{0.0, 0.0}, 0.0, {}};
+  EXPECT_EQ(matchGoal(goal, spread, none), GoalMatch::CentreOnly);
+  spread.positionSet.front().radius = 2.5;
+  EXPECT_EQ(matchGoal(goal, spread, none), GoalMatch::Whole);
+  spread.positionSet.front().radius = 3.5;
+  EXPECT_EQ(matchGoal(goal, spread, none), GoalMatch::CentreOnly);
+  ObstacleState off = s;
+  off.position = {3.5, 0.0};
+  off.positionSet.front().centre = off.position;
+  EXPECT_EQ(matchGoal(goal, off, none), GoalMatch::No);
+}
+
+TEST(geometry_CommonRoadGoal, GoalLaneletsOfTheHighwayScenario) {
+  const auto path = sharedData("commonroad/USA_US101-3_3_T-1.xml");
+  ARBITER_REQUIRE_DATA(path);
+  const Scenario sc = loadCommonRoad(path);
+  // Its goal: lanelet 31, time steps 30-31, 0-8.6007 m/s.
+  const PlanningProblem& p = sc.planningProblems.front();
+  EXPECT_EQ(matchGoal(p, p.initial, sc.map), GoalMatch::No);  // time step 0, 9.65 m/s
+  const Lanelet& goal = sc.map.laneletAt(31);
+  ObstacleState there = p.initial;
+  there.timeStep = 30;
+  there.velocity = 8.0;
+  EXPECT_EQ(matchGoal(p, there, sc.map), GoalMatch::Whole);  // the ego starts on lanelet 31
+  there.velocity = 8.7;
+  EXPECT_EQ(matchGoal(p, there, sc.map), GoalMatch::No);
+  there.velocity = 8.0;
+  there.position = goal.centre.pointAt(0.5 * goal.centre.length());
+  there.orientation = goal.centre.headingAt(0.5 * goal.centre.length());
+  EXPECT_EQ(matchGoal(p, there, sc.map), GoalMatch::Whole);
+  // A 1 x 0.5 m position set around it still lies in the lanelet; one wider than the lane not.
+  there.positionSet.push_back(Shape{Shape::Kind::Rectangle, 1.0, 0.5, 0.0, there.position, there.orientation, {}});
+  EXPECT_EQ(matchGoal(p, there, sc.map), GoalMatch::Whole);
+  there.positionSet.front().width = 10.0;
+  EXPECT_EQ(matchGoal(p, there, sc.map), GoalMatch::CentreOnly);
+}
+
 TEST(geometry_CommonRoadDetails, RoadUsersMakeLaneletsOneWayOrBidirectional) {
   // test/geometry/data/cr_users.xml: 1 -> 2 -> 3, with 2 and 3 two-way for cars.
   const Scenario s = loadCommonRoad(corpus("cr_users.xml"));

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -13,8 +14,11 @@ inline std::filesystem::path corpus(const std::string& name) {
   return std::filesystem::path(ARBITER_SOURCE_DIR) / "test/geometry/data" / name;
 }
 
+/// ../shared/data, or the folder in the environment variable ARBITER_SHARED_DATA (a user's own
+/// copy, with more files than the shared one).
 inline std::filesystem::path sharedData(const std::string& name) {
-  return std::filesystem::path(ARBITER_SHARED_DATA_DIR) / name;
+  const char* own = std::getenv("ARBITER_SHARED_DATA");
+  return std::filesystem::path(own != nullptr && *own != '\0' ? own : ARBITER_SHARED_DATA_DIR) / name;
 }
 
 }  // namespace arbiter::geometry::test

@@ -89,4 +89,19 @@ struct Scenario {
 
 Scenario loadCommonRoad(const std::filesystem::path& path, const LoadOptions& options = {});
 
+/// How a state meets a goal state, by CommonRoad's goal semantics: every property the goal gives
+/// must hold — the time step in its interval, the velocity in its interval, the orientation in its
+/// interval (modulo 2 pi), the position in one of its shapes or goal lanelets (outline included);
+/// a property the goal leaves out holds. A set-based state is judged by its sets too:
+/// - `Whole`: the state's whole set meets the goal (for an exact state: the state meets it);
+/// - `CentreOnly`: the state's value (the set's centre) meets it, but not provably the whole set;
+/// - `No`: the value does not meet it (parts of the set still may).
+/// "Whole" is conservative: a position set must lie inside one goal shape or one goal lanelet
+/// (circles taken as the 16-gon around them; goal circles as the 16-gon inside them).
+enum class GoalMatch { No, CentreOnly, Whole };
+GoalMatch matchGoal(const GoalState& goal, const ObstacleState& state, const LaneletMap& map);
+/// The best match over the planning problem's goal states (CommonRoad: any one of them).
+GoalMatch matchGoal(const PlanningProblem& problem, const ObstacleState& state, const LaneletMap& map);
+std::string toString(GoalMatch match);
+
 }  // namespace arbiter::geometry
