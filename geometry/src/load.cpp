@@ -75,10 +75,22 @@ MapSummary summarize(const LoadedMap& loaded) {
   for (const RegulatoryElement& r : map.regulatoryElements()) {
     ++s.regulatoryElementsByKind[r.kind == RegulatoryElement::Kind::Other ? r.subtype : toString(r.kind)];
   }
+  s.intersections = map.intersections().size();
+  for (const Lanelet& l : map.lanelets()) {
+    s.stopLines += l.stopLine ? 1 : 0;
+    s.twoWayLanelets += l.oneWay ? 0 : 1;
+    s.degenerateLanelets += l.degenerate ? 1 : 0;
+  }
   s.bounds = map.bounds();
   if (loaded.scenario) {
     std::size_t dynamic = 0;
-    for (const Obstacle& o : loaded.scenario->obstacles) dynamic += o.dynamic ? 1 : 0;
+    std::size_t setBased = 0;
+    for (const Obstacle& o : loaded.scenario->obstacles) {
+      dynamic += o.dynamic ? 1 : 0;
+      setBased += o.initial.exact() ? 0 : 1;
+      for (const ObstacleState& state : o.trajectory) setBased += state.exact() ? 0 : 1;
+    }
+    s.setBasedStates = setBased;
     s.dynamicObstacles = dynamic;
     s.staticObstacles = loaded.scenario->obstacles.size() - dynamic;
     s.planningProblems = loaded.scenario->planningProblems.size();

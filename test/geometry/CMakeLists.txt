@@ -21,6 +21,10 @@ add_test(NAME geometry_cli_map_rules_unknown_lanelet
 # An error flood is printed as the first 20 errors of each kind and a count.
 add_test(NAME geometry_cli_map_error_flood
   COMMAND sh -c "out=$($<TARGET_FILE:arbiter> map info ${CMAKE_CURRENT_SOURCE_DIR}/data/broken/flood.osm 2>&1); code=$?; echo \"$out\"; [ $code -eq 2 ] && [ $(echo \"$out\" | grep -c '^  .*error: way [0-9]*: refers to missing node') -eq 20 ] && echo \"$out\" | grep -q '... and 10 more errors like: way #: refers to missing node #'")
+# map info counts what the CommonRoad loader reads beyond lanelets: the crossing's intersection
+# and stop line, the two-way lanelets of cr_users.xml, the set-based states of cr_set_based_2018b.xml.
+add_test(NAME geometry_cli_map_info_counts
+  COMMAND sh -c "d=${CMAKE_CURRENT_SOURCE_DIR}/data; a=$($<TARGET_FILE:arbiter> map info $d/cr_crossing.xml) && b=$($<TARGET_FILE:arbiter> map info $d/cr_users.xml) && c=$($<TARGET_FILE:arbiter> map info $d/cr_set_based_2018b.xml) && echo \"$a$b$c\" && echo \"$a\" | grep -q '\"intersections\": 1,' && echo \"$a\" | grep -q '\"stop_lines\": 1,' && echo \"$b\" | grep -q '\"two_way_lanelets\": 2,' && echo \"$c\" | grep -q '\"set_based_states\": 4,'")
 # --lenient loads what can be used and names every element it leaves out, as a warning.
 add_test(NAME geometry_cli_map_lenient
   COMMAND sh -c "out=$($<TARGET_FILE:arbiter> map info --lenient ${CMAKE_CURRENT_SOURCE_DIR}/data/broken/missing_node.osm 2>&1); code=$?; echo \"$out\"; [ $code -eq 0 ] && echo \"$out\" | grep -q 'warning: way 10: refers to missing node 99 (left out)' && echo \"$out\" | grep -q 'warning: lanelet 100: .* (left out)' && echo \"$out\" | grep -q '\"left_out\": 2'")

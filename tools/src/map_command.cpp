@@ -201,8 +201,13 @@ nlohmann::ordered_json info(const geo::LoadedMap& loaded) {
   j["areas"] = {{"total", s.areas}, {"by_subtype", counts(s.areasBySubtype)}};
   j["regulatory_elements"] = {{"total", s.regulatoryElements},
                               {"by_kind", counts(s.regulatoryElementsByKind)}};
+  j["intersections"] = s.intersections;
+  j["stop_lines"] = s.stopLines;
+  j["two_way_lanelets"] = s.twoWayLanelets;
+  j["degenerate_lanelets"] = s.degenerateLanelets;
   if (s.dynamicObstacles) {
     j["obstacles"] = {{"dynamic", *s.dynamicObstacles}, {"static", *s.staticObstacles}};
+    j["set_based_states"] = *s.setBasedStates;
     j["planning_problems"] = *s.planningProblems;
     j["time_step"] = *s.timeStep;
   }

@@ -45,11 +45,16 @@ struct MapSummary {
   std::map<std::string, std::size_t> areasBySubtype;
   std::size_t regulatoryElements = 0;
   std::map<std::string, std::size_t> regulatoryElementsByKind;
+  std::size_t intersections = 0;       ///< declared by the file (CommonRoad <intersection>)
+  std::size_t stopLines = 0;           ///< lanelets with a stop line of their own (CommonRoad)
+  std::size_t twoWayLanelets = 0;      ///< drivable both ways (oneWay false)
+  std::size_t degenerateLanelets = 0;  ///< bounds that could not be cleaned: left out of routing
   BoundingBox bounds;
   // CommonRoad only
   std::optional<std::size_t> dynamicObstacles;
   std::optional<std::size_t> staticObstacles;
   std::optional<std::size_t> planningProblems;
+  std::optional<std::size_t> setBasedStates;  ///< obstacle states with a position set or an interval
   std::optional<double> timeStep;
 };
 
