@@ -106,6 +106,18 @@ void writeIssues(std::ostream& out, const std::vector<LoadIssue>& issues, std::s
   }
 }
 
+std::size_t reportLoadIssues(std::ostream& out, const std::string& program, const std::string& file,
+                             std::vector<LoadIssue>& issues) {
+  const auto leftOut = static_cast<std::size_t>(std::count_if(
+      issues.begin(), issues.end(), [](const LoadIssue& i) { return i.severity == LoadIssue::Severity::Error; }));
+  if (leftOut > 0) issues = asLeftOutWarnings(std::move(issues));
+  if (issues.empty()) return 0;
+  out << program << ": " << file << ": " << issues.size() << " warning(s)"
+      << (leftOut > 0 ? ", " + std::to_string(leftOut) + " element(s) left out" : "") << '\n';
+  writeIssues(out, issues, 20);
+  return leftOut;
+}
+
 bool hasErrors(const std::vector<LoadIssue>& issues) {
   return std::any_of(issues.begin(), issues.end(), [](const LoadIssue& i) {
     return i.severity == LoadIssue::Severity::Error;

@@ -119,6 +119,7 @@ DriveSetup makeDriveSetup(const DriveRequest& request) {
     if (loaded.projection) s.origin = loaded.projection->origin;
     s.mapName = request.mapFile;
     s.lenient = request.lenient;
+    s.loadIssues = std::move(loaded.issues);
     s.map = behaviors::DrivingMap::create(loaded.scenario ? std::move(loaded.scenario->map) : std::move(*loaded.lanelet2));
   }
   const auto& map = s.map->map();

@@ -32,3 +32,7 @@ add_test(NAME geometry_cli_map_lenient
 # bound of zero length is an error (left out and named with --lenient).
 add_test(NAME geometry_cli_map_degenerate_bounds
   COMMAND sh -c "out=$($<TARGET_FILE:arbiter> map info --lenient ${CMAKE_CURRENT_SOURCE_DIR}/data/degenerate.osm --origin 49.0005,8.4005 2>&1); code=$?; echo \"$out\"; [ $code -eq 0 ] && echo \"$out\" | grep -q 'warning: lanelet 1002: its bounds cross each other' && echo \"$out\" | grep -q 'warning: lanelet 1003: right bound way 107 has zero length.*(left out)' && echo \"$out\" | grep -q '\"left_out\": 1'")
+# arbiter drive --lenient reports the map's warnings and left-out elements as arbiter map does
+# (the same geometry::reportLoadIssues).
+add_test(NAME geometry_cli_drive_lenient_names_what_it_left_out
+  COMMAND sh -c "out=$($<TARGET_FILE:arbiter> drive --map ${CMAKE_CURRENT_SOURCE_DIR}/data/degenerate.osm --origin 49.0005,8.4005 --lenient --from 1000 --to 1001 --time-limit 0.5 --out ${CMAKE_CURRENT_BINARY_DIR}/drive_lenient 2>&1); code=$?; echo \"$out\"; [ $code -le 1 ] && echo \"$out\" | grep -q 'arbiter drive: .*degenerate.osm: 3 warning(s), 1 element(s) left out' && echo \"$out\" | grep -q 'warning: lanelet 1003: right bound way 107 has zero length.*(left out)' && echo \"$out\" | grep -q 'warning: lanelet 1002: its bounds cross each other'")

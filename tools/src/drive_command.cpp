@@ -154,6 +154,8 @@ int runDrive(Args args) {
       request.graph = arbiter::behaviors::GraphKind::Full;
     }
     setup = sim::makeDriveSetup(request);
+    // The same report as `arbiter map`: every warning, every element a lenient load left out.
+    arbiter::geometry::reportLoadIssues(std::cerr, "arbiter drive", request.mapFile, setup.loadIssues);
     if (!request.scenario.empty()) {
       const sim::Town town = sim::generateTown();
       scenario = sim::makeTownScenario(request.scenario, town.info, setup.map);

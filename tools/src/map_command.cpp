@@ -405,17 +405,8 @@ int runMap(arbiter::tools::Args args) {
     return kExitBadInput;
   }
   const geo::LaneletMap& map = loaded->map();
-  std::size_t leftOut = 0;
-  if (o.lenient) {
-    // What could not be used is named, never dropped silently.
-    for (const auto& issue : loaded->issues) leftOut += issue.severity == geo::LoadIssue::Severity::Error ? 1 : 0;
-    loaded->issues = geo::asLeftOutWarnings(std::move(loaded->issues));
-  }
-  if (!loaded->issues.empty()) {
-    std::cerr << "arbiter map: " << o.file << ": " << loaded->issues.size() << " warning(s)"
-              << (leftOut > 0 ? ", " + std::to_string(leftOut) + " element(s) left out" : "") << '\n';
-    geo::writeIssues(std::cerr, loaded->issues, 20);
-  }
+  // What could not be used is named, never dropped silently.
+  const std::size_t leftOut = geo::reportLoadIssues(std::cerr, "arbiter map", o.file, loaded->issues);
 
   if (o.command == "info") {
     nlohmann::ordered_json j = info(*loaded);

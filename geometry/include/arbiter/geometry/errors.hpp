@@ -66,4 +66,12 @@ IssueSummary summarizeIssues(const std::vector<LoadIssue>& issues, std::size_t p
 /// errors like: KIND".
 void writeIssues(std::ostream& out, const std::vector<LoadIssue>& issues, std::size_t perKind = 20);
 
+/// What a command says after a load that returned (strict, or lenient): the errors a lenient load
+/// skipped become left-out warnings (asLeftOutWarnings, in place), then one line
+/// "PROGRAM: FILE: N warning(s), M element(s) left out" and the issues below it (writeIssues).
+/// Writes nothing when there are no issues. Returns M. `arbiter map` and `arbiter drive` share it,
+/// so that nothing a lenient load leaves out goes unsaid.
+std::size_t reportLoadIssues(std::ostream& out, const std::string& program, const std::string& file,
+                             std::vector<LoadIssue>& issues);
+
 }  // namespace arbiter::geometry

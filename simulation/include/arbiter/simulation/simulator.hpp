@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "arbiter/behaviors/graphs.hpp"
+#include "arbiter/geometry/errors.hpp"
 #include "arbiter/simulation/controller.hpp"
 #include "arbiter/simulation/prediction.hpp"
 #include "arbiter/simulation/scenario.hpp"
@@ -35,6 +36,8 @@ struct DriveSetup {
   std::string mapName = "town";           ///< "town" or the file, for the summary and replays
   geometry::GeoPoint origin;              ///< projection origin of a Lanelet2 file
   bool lenient = false;
+  /// The map file's warnings; with lenient, also the elements left out (as warnings naming them).
+  std::vector<geometry::LoadIssue> loadIssues;
   Pose2 start;
   double startSpeed = 0.0;
   std::optional<behaviors::ParkingGoal> parkingGoal;
