@@ -67,7 +67,8 @@ bool angleIntervalIn(const Interval& goal, const Interval& set) {
 
 bool intervalIn(const Interval& goal, const Interval& set) { return set.min >= goal.min && set.max <= goal.max; }
 
-/// Every goal region as a ring: the goal shapes, then the goal lanelets.
+/// Every goal region as a ring: the goal shapes (circles as the 16-gon inside them), then the
+/// goal lanelets. For whole-set containment, where smaller is conservative.
 std::vector<std::vector<Point2>> goalRings(const GoalState& goal, const LaneletMap& map) {
   std::vector<std::vector<Point2>> rings;
   for (const Shape& s : goal.areas) rings.push_back(ringOf(s, false));
@@ -75,6 +76,17 @@ std::vector<std::vector<Point2>> goalRings(const GoalState& goal, const LaneletM
     if (const Lanelet* l = map.lanelet(id)) rings.push_back(laneletRing(*l));
   }
   return rings;
+}
+
+/// Whether a point lies in the goal's position (outline included), on the exact shapes.
+bool pointInGoal(const GoalState& goal, const LaneletMap& map, Point2 p) {
+  for (const Shape& s : goal.areas) {
+    if (s.kind == Shape::Kind::Circle ? distance(s.centre, p) <= s.radius : polygonContains(ringOf(s, false), p)) return true;
+  }
+  for (Id id : goal.lanelets) {
+    if (const Lanelet* l = map.lanelet(id); l != nullptr && polygonContains(laneletRing(*l), p)) return true;
+  }
+  return false;
 }
 
 /// A set ring lies inside a goal ring: its closed outline starts inside and crosses no edge of
@@ -112,9 +124,8 @@ GoalMatch matchGoal(const GoalState& goal, const ObstacleState& state, const Lan
     if (state.orientationSet && !angleIntervalIn(*goal.orientation, *state.orientationSet)) whole = false;
   }
   if (!goal.areas.empty() || !goal.lanelets.empty()) {
+    if (!pointInGoal(goal, map, state.position)) return GoalMatch::No;
     const auto rings = goalRings(goal, map);
-    const bool centreIn = std::any_of(rings.begin(), rings.end(), [&](const auto& r) { return polygonContains(r, state.position); });
-    if (!centreIn) return GoalMatch::No;
     for (const Shape& part : state.positionSet) {
       const std::vector<Point2> set = ringOf(part, true);
       if (std::none_of(rings.begin(), rings.end(), [&](const auto& r) { return ringInside(r, set); })) whole = false;

@@ -441,6 +441,11 @@ TEST(geometry_CommonRoadGoal, SetBasedStatesAreJudgedByTheirSets) {
   EXPECT_EQ(matchGoal(goal, spread, none), GoalMatch::Whole);
   spread.positionSet.front().radius = 3.5;
   EXPECT_EQ(matchGoal(goal, spread, none), GoalMatch::CentreOnly);
+  // The value is tested on the exact circle: 2.99 m out lies in it, though outside its 16-gon.
+  ObstacleState rim;
+  rim.velocity = 7.0;
+  rim.position = {2.99 * std::cos(std::numbers::pi / 16.0), 2.99 * std::sin(std::numbers::pi / 16.0)};
+  EXPECT_EQ(matchGoal(goal, rim, none), GoalMatch::Whole);
   ObstacleState off = s;
   off.position = {3.5, 0.0};
   off.positionSet.front().centre = off.position;
