@@ -36,3 +36,6 @@ add_test(NAME geometry_cli_map_degenerate_bounds
 # (the same geometry::reportLoadIssues).
 add_test(NAME geometry_cli_drive_lenient_names_what_it_left_out
   COMMAND sh -c "out=$($<TARGET_FILE:arbiter> drive --map ${CMAKE_CURRENT_SOURCE_DIR}/data/degenerate.osm --origin 49.0005,8.4005 --lenient --from 1000 --to 1001 --time-limit 0.5 --out ${CMAKE_CURRENT_BINARY_DIR}/drive_lenient 2>&1); code=$?; echo \"$out\"; [ $code -le 1 ] && echo \"$out\" | grep -q 'arbiter drive: .*degenerate.osm: 3 warning(s), 1 element(s) left out' && echo \"$out\" | grep -q 'warning: lanelet 1003: right bound way 107 has zero length.*(left out)' && echo \"$out\" | grep -q 'warning: lanelet 1002: its bounds cross each other'")
+# A route to a point on a degenerate lanelet is refused (exit 2), naming the lanelet and why.
+add_test(NAME geometry_cli_map_route_to_degenerate_lanelet
+  COMMAND sh -c "out=$($<TARGET_FILE:arbiter> map route --lenient ${CMAKE_CURRENT_SOURCE_DIR}/data/degenerate.osm --origin 49.0005,8.4005 --from 10,1 --to 5,21.75 2>&1); code=$?; echo \"$out\"; [ $code -eq 2 ] && echo \"$out\" | grep -q 'goal 5,21.75 is not on a lanelet cars may drive (it lies on lanelet 1002, left out of routing'")

@@ -434,14 +434,26 @@ int runMap(arbiter::tools::Args args) {
       text << p.x << ',' << p.y;
       return text.str();
     };
+    // A point on a degenerate lanelet: say so, since its warning is why nothing routes there.
+    auto degenerateAt = [&](geo::Point2 p) {
+      std::string text;
+      for (const geo::Id id : locator.containing(p)) {
+        const geo::Lanelet* l = map.lanelet(id);
+        if (l != nullptr && l->degenerate && l->vehicleAccess) {
+          text += (text.empty() ? " (it lies on lanelet " : ", ") + std::to_string(id);
+        }
+      }
+      return text.empty() ? text : text + ", left out of routing: its bounds could not be cleaned)";
+    };
     if (!q.startFound) {
       std::cerr << "arbiter map: " << o.file << ": start " << where(*o.from)
-                << (o.yaw ? " (with that heading)" : "") << " is not on a lanelet cars may drive\n";
+                << (o.yaw ? " (with that heading)" : "") << " is not on a lanelet cars may drive"
+                << degenerateAt(*o.from) << '\n';
       return kExitBadInput;
     }
     if (!q.goalFound) {
-      std::cerr << "arbiter map: " << o.file << ": goal " << where(*o.to)
-                << " is not on a lanelet cars may drive\n";
+      std::cerr << "arbiter map: " << o.file << ": goal " << where(*o.to) << " is not on a lanelet cars may drive"
+                << degenerateAt(*o.to) << '\n';
       return kExitBadInput;
     }
     if (!q.route) {
