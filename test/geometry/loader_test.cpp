@@ -17,6 +17,7 @@
 #include "arbiter/geometry/lanelet2.hpp"
 #include "arbiter/geometry/load.hpp"
 #include "arbiter/geometry/routing.hpp"
+#include "arbiter/geometry/traffic_rules.hpp"
 #include "test_support.hpp"
 
 namespace arbiter::geometry {
@@ -366,6 +367,15 @@ TEST(geometry_CommonRoadDetails, CarcaranaHasItsTwentyFourIntersections) {
     }
   }
   EXPECT_EQ(incomings, 92u);
+  // The behaviors see them through the traffic-rule index, each declared, with lanelets inside.
+  const TrafficRuleIndex rules(s.map);
+  EXPECT_EQ(rules.intersections().size(), 24u);
+  for (const IntersectionInfo& i : rules.intersections()) {
+    EXPECT_TRUE(i.declared) << "intersection " << i.id;
+    EXPECT_FALSE(i.lanelets.empty()) << "intersection " << i.id;
+    EXPECT_FALSE(i.incoming.empty()) << "intersection " << i.id;
+  }
+  EXPECT_TRUE(rules.issues().empty());
   std::size_t speedSigns = 0;
   for (const RegulatoryElement& r : s.map.regulatoryElements()) speedSigns += r.kind == RegulatoryElement::Kind::TrafficSign ? 1 : 0;
   EXPECT_EQ(speedSigns, 18u);
