@@ -37,6 +37,8 @@ const char* laneletFill(std::string_view subtype, bool vehicle) {
   return vehicle ? "#b9bcc0" : "#dcdcdc";
 }
 
+constexpr const char* kDegenerateFill = "#ff5a5a";
+
 const char* areaFill(std::string_view subtype) {
   if (subtype == "parking") return "#a9c4e8";
   if (subtype == "vegetation") return "#a8d5a0";
@@ -233,6 +235,13 @@ void writeSvg(std::ostream& out, const LaneletMap& map, const SvgOptions& option
     if (!visible(b)) continue;
     bounds.insert(l.leftBoundId);
     bounds.insert(l.rightBoundId);
+    if (l.degenerate) {
+      // Left out of routing: drawn apart so that a user sees why no route passes there.
+      addLegend(legend, {kDegenerateFill, "lanelet left out of routing (degenerate bounds)"});
+      out << "<polygon class='degenerate' fill='" << kDegenerateFill << "' points='" << frame.points(ring(l.left, l.right))
+          << "'><title>lanelet " << l.id << " " << l.subtype << ": degenerate bounds, left out of routing</title></polygon>\n";
+      continue;
+    }
     addLegend(legend, {laneletFill(l.subtype, l.vehicleAccess),
                        l.vehicleAccess && laneletFill(l.subtype, true) == laneletFill("", true)
                            ? std::string("lanelet (vehicles)")

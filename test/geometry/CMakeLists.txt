@@ -39,3 +39,6 @@ add_test(NAME geometry_cli_drive_lenient_names_what_it_left_out
 # A route to a point on a degenerate lanelet is refused (exit 2), naming the lanelet and why.
 add_test(NAME geometry_cli_map_route_to_degenerate_lanelet
   COMMAND sh -c "out=$($<TARGET_FILE:arbiter> map route --lenient ${CMAKE_CURRENT_SOURCE_DIR}/data/degenerate.osm --origin 49.0005,8.4005 --from 10,1 --to 5,21.75 2>&1); code=$?; echo \"$out\"; [ $code -eq 2 ] && echo \"$out\" | grep -q 'goal 5,21.75 is not on a lanelet cars may drive (it lies on lanelet 1002, left out of routing'")
+# map svg draws a degenerate lanelet apart, in the legend too.
+add_test(NAME geometry_cli_map_svg_degenerate_lanelet
+  COMMAND sh -c "$<TARGET_FILE:arbiter> map svg --lenient ${CMAKE_CURRENT_SOURCE_DIR}/data/degenerate.osm --origin 49.0005,8.4005 -o ${CMAKE_CURRENT_BINARY_DIR}/degenerate.svg 2>/dev/null && grep -q \"class='degenerate'.*lanelet 1002 road: degenerate bounds, left out of routing\" ${CMAKE_CURRENT_BINARY_DIR}/degenerate.svg && grep -q 'lanelet left out of routing (degenerate bounds)' ${CMAKE_CURRENT_BINARY_DIR}/degenerate.svg")
