@@ -33,35 +33,32 @@ MapFormat detectFormat(const std::filesystem::path& path) {
   throw MapLoadError({{LoadIssue::Severity::Error, path.string(), "", std::nullopt, problem, line}});
 }
 
-LoadedMap loadMap(const std::filesystem::path& path, const Projector& projector,
-                  const LoadOptions& options) {
+namespace {
+/// Either format; loadLanelet2 says how a Lanelet2 file is projected.
+template <typename LoadLanelet2>
+LoadedMap load(const std::filesystem::path& path, const LoadOptions& options, LoadLanelet2&& loadLanelet2) {
   LoadedMap loaded;
   loaded.format = detectFormat(path);
   if (loaded.format == MapFormat::CommonRoad) {
     loaded.scenario = loadCommonRoad(path, options);
     loaded.issues = loaded.scenario->issues;
   } else {
-    MapLoadResult result = loadLanelet2(path, projector, options);
+    MapLoadResult result = loadLanelet2();
     loaded.lanelet2 = std::move(result.map);
     loaded.issues = std::move(result.issues);
     loaded.projection = result.projection;
   }
   return loaded;
 }
+}  // namespace
+
+LoadedMap loadMap(const std::filesystem::path& path, const Projector& projector,
+                  const LoadOptions& options) {
+  return load(path, options, [&] { return loadLanelet2(path, projector, options); });
+}
 
 LoadedMap loadMap(const std::filesystem::path& path, const LoadOptions& options) {
-  LoadedMap loaded;
-  loaded.format = detectFormat(path);
-  if (loaded.format == MapFormat::CommonRoad) {
-    loaded.scenario = loadCommonRoad(path, options);
-    loaded.issues = loaded.scenario->issues;
-  } else {
-    MapLoadResult result = loadLanelet2(path, options);
-    loaded.lanelet2 = std::move(result.map);
-    loaded.issues = std::move(result.issues);
-    loaded.projection = result.projection;
-  }
-  return loaded;
+  return load(path, options, [&] { return loadLanelet2(path, options); });
 }
 
 MapSummary summarize(const LoadedMap& loaded) {
@@ -78,10 +75,22 @@ MapSummary summarize(const LoadedMap& loaded) {
   for (const RegulatoryElement& r : map.regulatoryElements()) {
     ++s.regulatoryElementsByKind[r.kind == RegulatoryElement::Kind::Other ? r.subtype : toString(r.kind)];
   }
+  s.intersections = map.intersections().size();
+  for (const Lanelet& l : map.lanelets()) {
+    s.stopLines += l.stopLine ? 1 : 0;
+    s.twoWayLanelets += l.oneWay ? 0 : 1;
+    s.degenerateLanelets += l.degenerate ? 1 : 0;
+  }
   s.bounds = map.bounds();
   if (loaded.scenario) {
     std::size_t dynamic = 0;
-    for (const Obstacle& o : loaded.scenario->obstacles) dynamic += o.dynamic ? 1 : 0;
+    std::size_t setBased = 0;
+    for (const Obstacle& o : loaded.scenario->obstacles) {
+      dynamic += o.dynamic ? 1 : 0;
+      setBased += o.initial.exact() ? 0 : 1;
+      for (const ObstacleState& state : o.trajectory) setBased += state.exact() ? 0 : 1;
+    }
+    s.setBasedStates = setBased;
     s.dynamicObstacles = dynamic;
     s.staticObstacles = loaded.scenario->obstacles.size() - dynamic;
     s.planningProblems = loaded.scenario->planningProblems.size();
