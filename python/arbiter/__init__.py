@@ -405,10 +405,11 @@ def drive(*, graph: str = "full", map_file: Optional[os.PathLike | str] = None,
     ``map_file`` (a Lanelet2 or CommonRoad file, --map; None: the embedded town), ``origin``
     ((lat, lon) of a Lanelet2 file's projection, --origin), ``lenient`` (--lenient),
     ``from_lanelet``/``to_lanelet`` (--from/--to), ``random_route`` (a seed, --random-route),
-    ``scenario`` (a town scenario such as 'cut-in', --scenario; it implies the full graph),
+    ``scenario`` (a town scenario such as 'cut-in', --scenario; it implies the full graph, its own
+    short route and duration, and no random traffic unless ``traffic`` is given),
     ``seed`` (traffic, pedestrians and noise, --seed), ``traffic`` (the number of vehicles, 0 also
     without pedestrians, --traffic; None: the default), ``time_limit`` (simulated seconds, 0: 180 s
-    plus the route at 4 m/s, --time-limit) and ``out_dir`` (where trace.jsonl, summary.json,
+    plus the route at 4 m/s, or a scenario's duration, --time-limit) and ``out_dir`` (where trace.jsonl, summary.json,
     timeline.svg and map.svg are written, --out; None: nothing is written, the trace stays in
     memory).
 

@@ -31,17 +31,6 @@ std::string pathText(const py::object& path) {
   return std::string(py::str(py::module_::import("os").attr("fspath")(path)));
 }
 
-// What `arbiter drive` checks beyond makeDriveSetup, with its messages.
-std::unique_ptr<sim::Scenario> townScenario(const sim::DriveRequest& request, const sim::DriveSetup& setup) {
-  auto scenario = sim::makeTownScenario(request.scenario, sim::generateTown().info, setup.map);
-  if (!scenario) {
-    std::string names;
-    for (const auto& n : sim::townScenarioNames()) names += " " + n;
-    throw sim::DriveInputError("unknown scenario '" + request.scenario + "' (known:" + names + ")");
-  }
-  return scenario;
-}
-
 py::dict drive(const std::string& graph, const py::object& mapFile, const py::object& origin, bool lenient,
                std::optional<geometry::Id> from, std::optional<geometry::Id> to, std::optional<std::uint64_t> randomRoute,
                const std::string& scenarioName, std::uint64_t seed, std::optional<int> traffic, double timeLimit,
@@ -72,23 +61,22 @@ py::dict drive(const std::string& graph, const py::object& mapFile, const py::ob
     throw sim::DriveInputError("--time-limit needs a non-negative number of seconds, not '" +
                                std::string(py::str(py::float_(timeLimit))) + "'");
   }
-  config.seed = seed;
-  config.timeLimit = timeLimit;
-
+  // As `arbiter drive --scenario`: the scenario's route, start, duration, no random traffic.
   if (!request.scenario.empty()) {
-    if (!request.mapFile.empty() || request.from || request.randomRoute) {
-      throw sim::DriveInputError("--scenario runs on the town's default route (no --map, --from or --random-route)");
-    }
-    request.graph = behaviors::GraphKind::Full;
+    config = sim::scenarioConfig(request.scenario);
+    request.graph = config.graph;
   }
+  config.seed = seed;
+  if (timeLimit > 0.0) config.timeLimit = timeLimit;
+
   sim::DriveSetup setup = sim::makeDriveSetup(request);
   std::unique_ptr<sim::Scenario> scenario;
-  if (!request.scenario.empty()) scenario = townScenario(request, setup);
+  if (!request.scenario.empty()) scenario = sim::makeTownScenario(request.scenario, sim::generateTown().info, setup.map);
   config.graph = request.graph;
   config.scenario = request.scenario;
   if (traffic) {
     config.traffic.vehicles = *traffic;
-    if (*traffic == 0) config.traffic.pedestrians = 0;
+    config.traffic.pedestrians = *traffic == 0 ? 0 : sim::TrafficParameters{}.pedestrians;
   }
 
   std::optional<std::filesystem::path> out;

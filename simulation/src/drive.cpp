@@ -91,10 +91,45 @@ std::string escape(const std::string& text) {
 
 }  // namespace
 
+DriveSetup scenarioSetup(const DriveRequest& request) {
+  if (!request.mapFile.empty() || request.from || request.randomRoute) {
+    throw DriveInputError("--scenario drives on the town (no --map, --from or --random-route)");
+  }
+  const Town town = generateTown();
+  DriveSetup s;
+  s.map = behaviors::DrivingMap::create(loadTown(town));
+  s.mapName = "town";
+  s.origin = town.info.origin;
+  const auto drive = townScenarioDrive(request.scenario, town.info, s.map->map());
+  if (!drive) {
+    throw DriveInputError("unknown scenario '" + request.scenario + "' (valid: " + townScenarioList() + ")");
+  }
+  auto route = s.map->routing().routeThrough(drive->via);
+  if (!route) throw std::logic_error("town: the route of scenario '" + request.scenario + "' does not exist");
+  s.route = std::make_shared<const geometry::Route>(std::move(*route));
+  s.via = drive->via;
+  s.start = drive->start;
+  s.startSpeed = drive->startSpeed;
+  return s;
+}
+
+SimulationConfig scenarioConfig(const std::string& scenario) {
+  const auto* info = findTownScenario(scenario);
+  if (info == nullptr) throw DriveInputError("unknown scenario '" + scenario + "' (valid: " + townScenarioList() + ")");
+  SimulationConfig c;
+  c.graph = behaviors::GraphKind::Full;
+  c.scenario = scenario;
+  c.traffic.vehicles = 0;
+  c.traffic.pedestrians = 0;
+  c.timeLimit = info->duration;
+  return c;
+}
+
 DriveSetup makeDriveSetup(const DriveRequest& request) {
   const bool custom = request.from || request.to || request.randomRoute;
   if (request.from.has_value() != request.to.has_value()) throw DriveInputError("--from and --to go together");
   if (request.from && request.randomRoute) throw DriveInputError("--from/--to and --random-route exclude each other");
+  if (!request.scenario.empty()) return scenarioSetup(request);
   if (request.mapFile.empty() && !custom) {
     const TownInfo info = generateTown().info;
     return townSetup(request.graph == behaviors::GraphKind::Full ? info.full : info.experiment);

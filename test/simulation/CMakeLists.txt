@@ -18,3 +18,18 @@ arbiter_test(simulation_point_e_tests
 arbiter_test(simulation_highway_tests
   SOURCES highway_test.cpp
   LIBRARIES arbiter::simulation arbiter::behaviors)
+
+# The town scenarios in closed loop (issue #12's emergency situations, #13's scripted events).
+arbiter_test(simulation_scenario_tests
+  SOURCES scenario_test.cpp
+  LIBRARIES arbiter::simulation arbiter::behaviors)
+
+# `arbiter drive --scenario`: an unknown name is bad input (exit 2) named with the valid ones; the
+# unavoidable scenario collides by design (exit 1); the false alarm drives on (exit 0); --help
+# lists every scenario.
+add_test(NAME simulation_cli_drive_scenario_unknown
+  COMMAND sh -c "$<TARGET_FILE:arbiter> drive --scenario evade-bicycle 2>&1 | tee /dev/stderr | grep -q \"unknown scenario 'evade-bicycle' (valid: evade-pedestrian, evade-blocked, unavoidable, false-alarm, cut-in, blocked-lane, stalled-car)\" && { $<TARGET_FILE:arbiter> drive --scenario evade-bicycle >/dev/null 2>&1; [ $? -eq 2 ]; }")
+add_test(NAME simulation_cli_drive_scenario_exit_codes
+  COMMAND sh -c "$<TARGET_FILE:arbiter> drive --scenario unavoidable --out ${CMAKE_CURRENT_BINARY_DIR}/scenario-unavoidable; [ $? -eq 1 ] && grep -q '\"collisions\": 1' ${CMAKE_CURRENT_BINARY_DIR}/scenario-unavoidable/summary.json && $<TARGET_FILE:arbiter> drive --scenario false-alarm --out ${CMAKE_CURRENT_BINARY_DIR}/scenario-false-alarm")
+add_test(NAME simulation_cli_drive_help_lists_the_scenarios
+  COMMAND sh -c "h=$($<TARGET_FILE:arbiter> drive --help) && for s in evade-pedestrian evade-blocked unavoidable false-alarm cut-in blocked-lane stalled-car; do echo \"$h\" | grep -q \"^  $s \" || { echo missing $s; exit 1; }; done")

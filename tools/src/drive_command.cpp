@@ -25,19 +25,33 @@ namespace {
 namespace sim = arbiter::simulation;
 using namespace arbiter::tools;
 
-constexpr const char* kUsage =
-    "usage: arbiter drive [--map FILE] [--from LANELET --to LANELET | --random-route SEED]\n"
-    "                     [--scenario NAME] [--graph full|experiment] [--traffic N] [--seed S]\n"
-    "                     [--out DIR] [--json] [--origin LAT,LON] [--lenient] [--time-limit S]\n\n"
-    "Drives the behaviors in closed loop: the ego (single-track model and tracking controller),\n"
-    "traffic (IDM, MOBIL, right of way, lights), pedestrians and scripted events, decisions at\n"
-    "10 Hz with the kernel's run-time checks each tick. Without options: the full graph's default\n"
-    "route on the embedded town, with traffic. Writes into --out (default drive-out):\n"
-    "trace.jsonl (replays with `arbiter drive --replay DIR/trace.jsonl`), summary.json,\n"
-    "timeline.svg and map.svg. --json prints the summary.\n"
-    "scenarios (on the town): evade-pedestrian, evade-blocked, cut-in, blocked-lane, stalled-car\n\n"
-    "exit codes: 0 ok, 1 a collision, leaving the road, a tick without a decision, an invariant\n"
-    "violation or a contract breach, 2 bad input, 3 internal error\n";
+/// The usage text; its scenario list comes from the code (townScenarios()).
+std::string usage() {
+  std::string text =
+      "usage: arbiter drive [--map FILE] [--from LANELET --to LANELET | --random-route SEED]\n"
+      "                     [--scenario NAME] [--graph full|experiment] [--traffic N] [--seed S]\n"
+      "                     [--out DIR] [--json] [--origin LAT,LON] [--lenient] [--time-limit S]\n\n"
+      "Drives the behaviors in closed loop: the ego (single-track model and tracking controller),\n"
+      "traffic (IDM, MOBIL, right of way, lights), pedestrians and scripted events, decisions at\n"
+      "10 Hz with the kernel's run-time checks each tick. Without options: the full graph's default\n"
+      "route on the embedded town, with traffic. Writes into --out (default drive-out):\n"
+      "trace.jsonl (replays with `arbiter drive --replay DIR/trace.jsonl`), summary.json,\n"
+      "timeline.svg and map.svg. --json prints the summary.\n\n"
+      "--scenario NAME drives the full graph through one scripted situation on the town: a short\n"
+      "route from a few seconds before the event, for the seconds it needs (--time-limit\n"
+      "overrides), without random traffic unless --traffic is given. Scenarios:\n";
+  for (const auto& s : sim::townScenarios()) {
+    std::string name = "  " + s.name;
+    name.resize(20, ' ');
+    text += name + s.summary + "\n";
+  }
+  text +=
+      "A scenario whose collision cannot be avoided (unavoidable) ends with exit 1: its outcome is\n"
+      "the lower expected damage, not a drive without collision.\n\n"
+      "exit codes: 0 ok, 1 a collision, leaving the road, a tick without a decision, an invariant\n"
+      "violation or a contract breach, 2 bad input, 3 internal error\n";
+  return text;
+}
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -85,7 +99,7 @@ int runDrive(Args args) {
         return args[++i];
       };
       if (a == "--help" || a == "-h") {
-        std::cout << kUsage;
+        std::cout << usage();
         return kExitOk;
       } else if (a == "--map") {
         request.mapFile = std::string(value());
@@ -127,7 +141,7 @@ int runDrive(Args args) {
       }
     }
   } catch (const UsageError& e) {
-    std::cerr << "arbiter drive: " << e.what() << "\n\n" << kUsage;
+    std::cerr << "arbiter drive: " << e.what() << "\n\n" << usage();
     return kExitBadInput;
   }
 
@@ -146,32 +160,31 @@ int runDrive(Args args) {
 
   std::unique_ptr<sim::Scenario> scenario;
   sim::DriveSetup setup;
+  std::optional<double> timeLimit;
+  if (config.timeLimit > 0.0) timeLimit = config.timeLimit;
   try {
     if (!request.scenario.empty()) {
-      if (!request.mapFile.empty() || request.from || request.randomRoute) {
-        throw sim::DriveInputError("--scenario runs on the town's default route (no --map, --from or --random-route)");
-      }
-      request.graph = arbiter::behaviors::GraphKind::Full;
-    }
-    setup = sim::makeDriveSetup(request);
-    if (!request.scenario.empty()) {
-      const sim::Town town = sim::generateTown();
-      scenario = sim::makeTownScenario(request.scenario, town.info, setup.map);
-      if (!scenario) {
-        std::string names;
-        for (const auto& n : sim::townScenarioNames()) names += " " + n;
-        throw sim::DriveInputError("unknown scenario '" + request.scenario + "' (known:" + names + ")");
-      }
+      // A scenario drive: its own route and start, the full graph, its duration, no random
+      // traffic unless asked for.
+      const auto seed = config.seed;
+      config = sim::scenarioConfig(request.scenario);
+      config.seed = seed;
+      request.graph = config.graph;
+      setup = sim::makeDriveSetup(request);
+      scenario = sim::makeTownScenario(request.scenario, sim::generateTown().info, setup.map);
+    } else {
+      setup = sim::makeDriveSetup(request);
     }
   } catch (const sim::DriveInputError& e) {
     std::cerr << "arbiter drive: " << e.what() << '\n';
     return kExitBadInput;
   }
+  if (timeLimit) config.timeLimit = *timeLimit;
   config.graph = request.graph;
   config.scenario = request.scenario;
   if (traffic) {
     config.traffic.vehicles = *traffic;
-    if (*traffic == 0) config.traffic.pedestrians = 0;
+    config.traffic.pedestrians = *traffic == 0 ? 0 : sim::TrafficParameters{}.pedestrians;
   }
 
   std::error_code ec;

@@ -35,8 +35,15 @@ struct DriveRequest {
 };
 
 /// The setup a request names. Throws DriveInputError for a map that cannot be loaded, an
-/// unknown lanelet, two lanelets without a route between them, a map without any route.
+/// unknown lanelet, two lanelets without a route between them, a map without any route, an
+/// unknown scenario (the message lists the valid ones).
 DriveSetup makeDriveSetup(const DriveRequest& request);
+/// A town scenario's setup (townScenarioDrive): its short route, the ego at its start and speed.
+DriveSetup scenarioSetup(const DriveRequest& request);
+/// The configuration a scenario drive starts from: the full graph, no random traffic or
+/// pedestrians (the scenario's objects only, so that its situation is the one described), and
+/// the scenario's duration as the time limit.
+SimulationConfig scenarioConfig(const std::string& scenario);
 
 /// The summary with the keys of issue #13 (route_length_m, distance_m, ..., behaviors).
 std::string summaryJson(const Summary& summary);
