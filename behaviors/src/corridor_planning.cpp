@@ -30,7 +30,7 @@ planners::Trajectory fromNow(const planners::Trajectory& t, double now) {
 }
 
 /// The state the executed trajectory meant the ego to be in now, if the ego is close to it
-/// (0.5 m, 0.1 rad, 0.5 m/s) and it drives forward. Replanning from it instead of from the
+/// (0.5 m, 0.1 rad, 0.5 m/s, 1 m/s^2) and it drives forward. Replanning from it instead of from the
 /// measured state keeps the controller's tracking error out of the planner's start: a start
 /// with the ego's lagging curvature in a turn made the first step infeasible ("dynamics of d,
 /// step 0"), and each new plan inherited the last one's error (Werling et al., ICRA 2010, plan
@@ -54,6 +54,9 @@ std::optional<planners::EgoState> plannedStart(const Environment& env, const pla
   if ((q.position - measured.position).norm() > 0.5) return std::nullopt;
   if (std::abs(std::remainder(q.heading - measured.heading, 2.0 * std::numbers::pi)) > 0.1) return std::nullopt;
   if (std::abs(q.speed - measured.speed) > 0.5) return std::nullopt;
+  // Nor when the vehicle's acceleration is elsewhere: after a one-tick emergency brake the plan
+  // said -9 m/s^2 while the brake had built up -2; planning on from -9 braked for seconds.
+  if (std::abs(q.acceleration - measured.acceleration) > 1.0) return std::nullopt;
   return q;
 }
 

@@ -22,6 +22,10 @@ planners::Trajectory drivenTrajectory(const Environment& env, double horizon) {
     }
     if (rest.points.size() >= 2) return rest;
   }
+  return coastingTrajectory(env, horizon);
+}
+
+planners::Trajectory coastingTrajectory(const Environment& env, double horizon) {
   // Constant speed along the lane (the stop profiles' lane following with no deceleration).
   planners::StopProfileOptions coast;
   coast.deceleration = 1e-9;
@@ -38,11 +42,12 @@ planners::Trajectory nominalStop(const Environment& env) {
   return planners::emergencyStop(env.plannerEgo(), egoLanePath(env), nominal);
 }
 
-Threat emergencyThreat(const Environment& env, const Parameters& params) {
+Threat emergencyThreat(const Environment& env, const Parameters& params, ThreatBasis basis) {
   Threat threat;
   if (!env.map || env.predicted.empty()) return threat;
   const auto& p = params.emergency;
-  const auto driven = firstCollision(env, timedPoses(drivenTrajectory(env, p.ttcThreshold), p.ttcThreshold));
+  const auto judged = basis == ThreatBasis::Driven ? drivenTrajectory(env, p.ttcThreshold) : coastingTrajectory(env, p.ttcThreshold);
+  const auto driven = firstCollision(env, timedPoses(judged, p.ttcThreshold));
   if (!driven) return threat;
   threat.object = driven->object;
   threat.timeToCollision = driven->time - env.time;
@@ -67,7 +72,7 @@ bool EmergencyStop::invocation(const Environment& env, Time) { return emergencyT
 
 bool EmergencyStop::commitment(const Environment& env, Time) {
   // Until a nominal stop can take over (the threat is gone or can be braked for normally).
-  return emergencyThreat(env, params()).needed;
+  return emergencyThreat(env, params(), ThreatBasis::Coasting).needed;
 }
 
 Command EmergencyStop::command(const Environment& env, Time) {
@@ -94,7 +99,7 @@ EvadeObject::EvadeObject(std::string name, std::shared_ptr<const Parameters> par
 bool EvadeObject::invocation(const Environment& env, Time) { return emergencyThreat(env, params()).needed; }
 
 bool EvadeObject::commitment(const Environment& env, Time) {
-  if (emergencyThreat(env, params()).needed) return true;
+  if (emergencyThreat(env, params(), ThreatBasis::Coasting).needed) return true;
   // The threat is gone: stay until the lateral move has ended and the ego heads along its lane.
   if (maneuverEnd_ && env.time < *maneuverEnd_) return true;
   const auto path = egoLanePath(env, 30.0);

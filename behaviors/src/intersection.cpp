@@ -189,13 +189,17 @@ Command CrossIntersection::command(const Environment& env, Time) {
         const auto* object = env.object(o.id);
         if (object == nullptr || !isVulnerable(object->type)) continue;
         bool blocks = false;
+        // Someone standing on the kerb has not stepped out yet: only within 0.5 m of the lane
+        // does a standing pedestrian block (2 m around a waiting pedestrian at a signalized
+        // crossing, whose phase was too short to start, held the ego for ever).
+        const double margin = std::abs(object->speed) < 0.3 ? std::min(0.5, p.pedestrianMargin) : p.pedestrianMargin;
         for (const auto& state : o.prediction) {
           if (state.t > env.time + p.pedestrianHorizon) break;
           const auto proj = corridor->reference.project(state.pose.position);
           const double rel = proj.s - egoS;
           const auto [left, right] = corridor->lateralLimitsAt(proj.s);
           if (rel >= r.s - p.pedestrianMargin && rel <= r.sEnd + p.pedestrianMargin &&
-              proj.lateral <= left + p.pedestrianMargin && proj.lateral >= right - p.pedestrianMargin) {
+              proj.lateral <= left + margin && proj.lateral >= right - margin) {
             blocks = true;
             break;
           }

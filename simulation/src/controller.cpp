@@ -94,11 +94,13 @@ ActuatorCommand TrackingController::control(const planners::Trajectory& trajecto
     }
   }
   const double steerForward = steeringFor(ref.point.curvature, L);
-  // Standing: the reference stays within 5 cm for the next two seconds. (Asking only for its
-  // speed in 0.3 s held the car for ever under plans that set off gently, 4 cm in the first
-  // second: each new plan from the standstill set off as gently.)
-  const bool standing = dir == 0 || (std::abs(vRef) < gains_.standstillSpeed &&
-                                     sampleTrajectory(trajectory, now + 2.0).s - ref.s < 0.05);
+  // Standing: the reference stands now and in 0.3 s, and stays within 5 cm for two seconds.
+  // (Asking only for its speed in 0.3 s held the car for ever under plans that set off gently,
+  // 4 cm in the first second: each new plan from the standstill set off as gently.)
+  const bool standing =
+      dir == 0 || (std::abs(vRef) < gains_.standstillSpeed &&
+                   std::abs(sampleTrajectory(trajectory, now + 0.3).point.speed) < gains_.standstillSpeed &&
+                   sampleTrajectory(trajectory, now + 2.0).s - ref.s < 0.05);
   if (standing && std::abs(v) < gains_.standstillSpeed) {
     integral_ = 0.0;
     cmd.hold = true;
@@ -136,7 +138,20 @@ ActuatorCommand TrackingController::control(const planners::Trajectory& trajecto
   else vTarget = std::min(0.0, vTarget);
   const double speedError = vTarget - v;
   integral_ = std::clamp(integral_ + gains_.integralGain * speedError * dt, -gains_.integralLimit, gains_.integralLimit);
-  cmd.acceleration = ref.point.acceleration + gains_.speedGain * speedError + integral_;
+  double feedForward = ref.point.acceleration;
+  if (std::abs(v) < gains_.standstillSpeed && std::abs(vRef) < gains_.standstillSpeed) {
+    // Setting off: the reference still stands now and sets off within two seconds (a parking
+    // plan waits for its wheels to turn). Ask for the acceleration it sets off with, at least
+    // 0.5 m/s^2: with the feed-forward of the standing reference (0) the car never moved, and
+    // each replan from the standstill began with the same wait.
+    for (std::size_t k = indexAt(trajectory, now); k < pts.size() && pts[k].time <= now + 2.0; ++k) {
+      if (std::abs(pts[k].speed) > gains_.standstillSpeed) {
+        feedForward = dir * std::max(0.5, std::abs(pts[k].acceleration));
+        break;
+      }
+    }
+  }
+  cmd.acceleration = feedForward + gains_.speedGain * speedError + integral_;
 
   if (dir > 0) {
     // Stanley on the front axle: the path's front-axle points, the nearest segment to the front.

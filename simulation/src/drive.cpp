@@ -322,13 +322,23 @@ void writeMapSvg(std::ostream& out, const Simulation& sim) {
   o.route = sim.setup().route.get();
   // The other agents first, thin and grey; then the ego's path, one polyline per behavior stretch.
   for (const auto& track : sim.agentTracks()) {
-    if (track.points.size() < 2) continue;
-    geometry::SvgPolyline line;
-    line.points = track.points;
-    line.colour = track.type == behaviors::ObjectType::Pedestrian ? "#c08040" : "#808080";
-    line.widthPixels = 1.0;
-    line.label = std::string(behaviors::toString(track.type)) + " " + std::to_string(track.id);
-    o.polylines.push_back(std::move(line));
+    // A vehicle that leaves far from the ego comes back elsewhere under its id (and a pedestrian
+    // at another crosswalk): a jump of more than 45 m between the 1 s samples (faster than any driver) starts a new line, instead
+    // of a straight stroke across the town.
+    std::size_t begin = 0;
+    for (std::size_t k = 1; k <= track.points.size(); ++k) {
+      if (k < track.points.size() && geometry::distance(track.points[k - 1], track.points[k]) <= 45.0) continue;
+      if (k - begin >= 2) {
+        geometry::SvgPolyline line;
+        line.points.assign(track.points.begin() + static_cast<std::ptrdiff_t>(begin),
+                           track.points.begin() + static_cast<std::ptrdiff_t>(k));
+        line.colour = track.type == behaviors::ObjectType::Pedestrian ? "#c08040" : "#808080";
+        line.widthPixels = 1.0;
+        line.label = std::string(behaviors::toString(track.type)) + " " + std::to_string(track.id);
+        o.polylines.push_back(std::move(line));
+      }
+      begin = k;
+    }
   }
   std::size_t i = 0;
   while (i < recs.size()) {

@@ -25,6 +25,11 @@ arbiter_test(simulation_highway_tests
 add_test(NAME simulation_cli_experiment_reaches_its_goal
   COMMAND sh -c "$<TARGET_FILE:arbiter> drive --graph experiment --out ${CMAKE_CURRENT_BINARY_DIR}/experiment --json > ${CMAKE_CURRENT_BINARY_DIR}/experiment.json && grep -q '\"goal_reached\": true' ${CMAKE_CURRENT_BINARY_DIR}/experiment.json && grep -q '\"collisions\": 0,' ${CMAKE_CURRENT_BINARY_DIR}/experiment.json")
 set_tests_properties(simulation_cli_experiment_reaches_its_goal PROPERTIES TIMEOUT 600)
+# The same for `arbiter drive` with no options: the full graph's longer default route (garage,
+# town, highway from the on-ramp to the exit, back to the lot) with traffic.
+add_test(NAME simulation_cli_default_drive_reaches_its_goal
+  COMMAND sh -c "$<TARGET_FILE:arbiter> drive --out ${CMAKE_CURRENT_BINARY_DIR}/default-drive --json > ${CMAKE_CURRENT_BINARY_DIR}/default-drive.json && grep -q '\"goal_reached\": true' ${CMAKE_CURRENT_BINARY_DIR}/default-drive.json && grep -q '\"collisions\": 0,' ${CMAKE_CURRENT_BINARY_DIR}/default-drive.json")
+set_tests_properties(simulation_cli_default_drive_reaches_its_goal PROPERTIES TIMEOUT 600)
 
 # The town scenarios in closed loop (issue #12's emergency situations, #13's scripted events).
 arbiter_test(simulation_scenario_tests

@@ -60,6 +60,12 @@ if(TARGET arbiter_verification)
     FILE ${report}/broken-safestop-drawn.report.md
     CONTENT "Nodes drawn in red.*I2 \\*\\*VIOLATED\\*\\*.*not run \\(--no-spin\\).*broken-safestop-drawn.I2.replay.json`. the kernel shows the violation.*L001 error"
     ARGS report --no-spin --runs 20 --out ${report} ${graphs}/broken-safestop-drawn.json)
+  # Closed-loop evidence in the report: a short drive of the experiment graph is listed, with its
+  # structure recognized as this graph file's; a folder that is no drive's output is bad input.
+  add_test(NAME cli.report_drive
+    COMMAND sh -c "$<TARGET_FILE:arbiter> drive --graph experiment --time-limit 3 --out ${report}/drive >/dev/null && $<TARGET_FILE:arbiter> report --no-spin --runs 5 --drive ${report}/drive --out ${report}/with-drive ${graphs}/paper-experiment.json >/dev/null && grep -q '^## Closed-loop evidence' ${report}/with-drive/paper-experiment.report.md && grep -q '| experiment | yes | town |' ${report}/with-drive/paper-experiment.report.md && $<TARGET_FILE:arbiter> report --no-spin --runs 5 --drive ${report}/drive --out ${report}/other ${graphs}/paper-automated-driving.json >/dev/null; grep -q '| experiment | no: other nodes |' ${report}/other/paper-automated-driving.report.md")
+  arbiter_cli_test(report_drive_missing EXIT 2 ERROR "--drive [^:]*nowhere: no summary.json in it"
+    ARGS report --drive ${CMAKE_CURRENT_BINARY_DIR}/nowhere ${graphs}/paper-experiment.json)
   arbiter_cli_test(report_bad_runs EXIT 2 ERROR "--runs needs a count from 1 to 1000000, not 'many'"
     ARGS report --runs many ${graphs}/paper-experiment.json)
   # Progress of long runs: on a terminal one line on standard error, rewritten in place; nothing

@@ -164,9 +164,6 @@ int runDrive(Args args) {
   if (config.timeLimit > 0.0) timeLimit = config.timeLimit;
   try {
     if (!request.scenario.empty()) {
-      if (!request.mapFile.empty() || request.from || request.randomRoute) {
-        throw sim::DriveInputError("--scenario runs on the town's default route (no --map, --from or --random-route)");
-      }
       // A scenario drive: its own route and start, the full graph, its duration, no random
       // traffic unless asked for.
       const auto seed = config.seed;

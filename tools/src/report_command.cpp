@@ -42,7 +42,7 @@ namespace fs = std::filesystem;
 
 constexpr const char* kUsage =
     "usage: arbiter report GRAPH.json [--out DIR] [--no-spin] [--compositional|--monolithic]\n"
-    "                      [--runs N] [--seed S] [--json]\n"
+    "                      [--runs N] [--seed S] [--json] [--drive DIR]...\n"
     "  Runs lint, the SMT proof, SPIN and the RapidCheck properties on the graph, replays\n"
     "  every counterexample through the kernel, and writes DIR/GRAPH.report.md (with\n"
     "  DIR/GRAPH.svg when Graphviz is installed, and the counterexamples as replay files).\n"
@@ -58,6 +58,8 @@ constexpr const char* kUsage =
     "                   19 properties take about a minute)\n"
     "  --seed S         the properties' random seed (default 1)\n"
     "  --json           print the claims, counterexamples and lint findings as JSON\n"
+    "  --drive DIR      add the closed-loop evidence of an `arbiter drive` output folder\n"
+    "                   (its summary.json and trace.jsonl; repeatable)\n"
     "exit codes: 0 every claim holds, 1 a claim fails or lint found an error, 2 bad input\n";
 
 /// The evidence layers of docs/safety-argument.md, per claim: what the report looks up.
@@ -188,6 +190,58 @@ SpinSummary runSpinLayer(const arb::GraphStructure& s, const fs::path& out, cons
   return summary;
 }
 
+/// What a drive's output folder says about the graph it drove (summary.json, the trace's header).
+struct DriveEvidence {
+  std::string dir, graph, map;
+  bool sameStructure = false;
+  double distance = 0.0, simTime = 0.0;
+  long long ticks = 0, withoutDecision = 0, invariantViolations = 0, contractBreaches = 0, collisions = 0;
+  bool goalReached = false;
+};
+
+DriveEvidence readDriveEvidence(const std::string& dir, const arb::GraphStructure& s) {
+  const fs::path base(dir);
+  std::ifstream summaryIn(base / "summary.json");
+  if (!summaryIn) throw std::runtime_error("no summary.json in it (is it the --out folder of `arbiter drive`?)");
+  nlohmann::json summary;
+  try {
+    summary = nlohmann::json::parse(summaryIn);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error("summary.json: " + std::string(e.what()));
+  }
+  DriveEvidence d;
+  d.dir = dir;
+  try {
+    d.graph = summary.at("graph").get<std::string>();
+    d.map = summary.at("map").get<std::string>();
+    d.distance = summary.at("distance_m").get<double>();
+    d.simTime = summary.at("sim_time_s").get<double>();
+    d.ticks = summary.at("ticks").get<long long>();
+    d.withoutDecision = summary.at("ticks_without_decision").get<long long>();
+    d.invariantViolations = summary.at("invariant_violations").get<long long>();
+    d.contractBreaches = summary.at("contract_breaches").get<long long>();
+    d.collisions = summary.at("collisions").get<long long>();
+    d.goalReached = summary.at("goal_reached").get<bool>();
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error("summary.json: " + std::string(e.what()));
+  }
+  std::ifstream traceIn(base / "trace.jsonl");
+  std::string header;
+  if (!traceIn || !std::getline(traceIn, header)) throw std::runtime_error("no trace.jsonl in it");
+  std::vector<std::string> nodes;
+  try {
+    const auto doc = nlohmann::json::parse(header);  // kept: a range-for over a temporary's member dangles
+    for (const auto& n : doc.at("nodes")) nodes.push_back(n.get<std::string>());
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error("trace.jsonl: line 1: " + std::string(e.what()));
+  }
+  std::vector<std::string> mine;
+  for (const auto& n : s) mine.push_back(n.name);
+  d.sameStructure = nodes == mine;
+
+  return d;
+}
+
 int runReport(tools::Args args) {
   std::string graphPath;
   std::string outDir = ".";
@@ -196,6 +250,7 @@ int runReport(tools::Args args) {
   int composition = -1;
   prop::RunnerOptions propertyOptions;
   propertyOptions.seed = 1;
+  std::vector<std::string> driveDirs;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const auto a = args[i];
     if (a == "--help" || a == "-h") {
@@ -208,12 +263,16 @@ int runReport(tools::Args args) {
       json = true;
     } else if (a == "--compositional" || a == "--monolithic") {
       composition = a == "--compositional" ? 1 : 0;
-    } else if (a == "--out" || a == "--runs" || a == "--seed") {
+    } else if (a == "--out" || a == "--runs" || a == "--seed" || a == "--drive") {
       if (i + 1 >= args.size()) {
         std::cerr << "arbiter report: " << a << " needs a value\n";
         return tools::kExitBadInput;
       }
       const std::string v(args[++i]);
+      if (a == "--drive") {
+        driveDirs.push_back(v);
+        continue;
+      }
       if (a == "--out") {
         outDir = v;
         continue;
@@ -247,6 +306,15 @@ int runReport(tools::Args args) {
   } catch (const ver::FormatError& e) {
     std::cerr << "arbiter report: " << e.what() << '\n';
     return tools::kExitBadInput;
+  }
+  std::vector<DriveEvidence> drives;
+  for (const auto& dir : driveDirs) {
+    try {
+      drives.push_back(readDriveEvidence(dir, s));
+    } catch (const std::exception& e) {
+      std::cerr << "arbiter report: --drive " << dir << ": " << e.what() << '\n';
+      return tools::kExitBadInput;
+    }
   }
   const fs::path out(outDir);
   std::error_code ec;
@@ -393,6 +461,38 @@ int runReport(tools::Args args) {
                          : "**Not every claim holds**: see the counterexamples below.")
      << "\n\n";
 
+  if (!drives.empty()) {
+    md << "## Closed-loop evidence\n\n"
+       << "Drives of `arbiter drive` (docs/simulation.md): every tick ran the kernel's run-time checks of I1-I6\n"
+       << "and the contract monitor. This is evidence over the ticks driven, not a proof: it says what was\n"
+       << "observed on these routes, maps and seeds.\n\n"
+       << "| drive | graph | this graph's structure | map | distance (m) | simulated (s) | ticks | without a decision | "
+          "invariant violations | contract breaches | collisions | goal reached |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& d : drives) {
+      md << "| `" << d.dir << "` | " << d.graph << " | " << (d.sameStructure ? "yes" : "no: other nodes") << " | " << d.map
+         << " | " << std::fixed << std::setprecision(0) << d.distance << " | " << d.simTime << " | " << d.ticks << " | "
+         << d.withoutDecision << " | " << d.invariantViolations << " | " << d.contractBreaches << " | " << d.collisions
+         << " | " << (d.goalReached ? "yes" : "no") << " |\n";
+      md.unsetf(std::ios::floatfield);
+    }
+    md << "\nA drive whose graph has other nodes than this file is evidence about that graph, not this one.\n"
+       << "A tick without a decision, an invariant violation or a contract breach in a drive of this graph\n"
+       << "fails the report (exit 1).\n\n";
+    for (const auto& d : drives) {
+      if (d.sameStructure && (d.withoutDecision > 0 || d.invariantViolations > 0 || d.contractBreaches > 0)) {
+        allHold = false;
+      }
+    }
+    nlohmann::ordered_json drivesJson = nlohmann::ordered_json::array();
+    for (const auto& d : drives) {
+      drivesJson.push_back({{"dir", d.dir}, {"graph", d.graph}, {"same_structure", d.sameStructure}, {"ticks", d.ticks},
+                            {"ticks_without_decision", d.withoutDecision}, {"invariant_violations", d.invariantViolations},
+                            {"contract_breaches", d.contractBreaches}, {"collisions", d.collisions},
+                            {"goal_reached", d.goalReached}});
+    }
+    doc["drives"] = drivesJson;
+  }
   md << "## Counterexamples\n\n";
   if (counterexamples.empty()) md << "None.\n";
   for (const auto& line : counterexamples) md << line << '\n';

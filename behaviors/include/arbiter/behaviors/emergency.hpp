@@ -24,10 +24,21 @@ struct Threat {
   std::string why;               ///< one line, e.g. "collision with pedestrian 7 in 1.6 s; a nominal stop hits it too"
 };
 
-/// The shared invocation of the emergency maneuvers.
-Threat emergencyThreat(const Environment& env, const Parameters& params);
+/// Which trajectory the emergency check judges.
+enum class ThreatBasis {
+  Driven,   ///< the one the ego drives now (Environment::driving), else constant speed along its lane
+  Coasting, ///< constant speed along the lane: what happens without the emergency maneuver
+};
+
+/// The shared invocation (basis Driven) and commitment (basis Coasting) of the emergency
+/// maneuvers. The commitment judges the coasting ego, not the trajectory driven now: that is
+/// the maneuver's own, which avoids the collision by construction, and judging it ended the
+/// maneuver after one tick (then the next nominal trajectory collided again: an oscillation).
+Threat emergencyThreat(const Environment& env, const Parameters& params, ThreatBasis basis = ThreatBasis::Driven);
 /// The trajectory the ego drives now: the snapshot's, else constant speed along its lane.
 planners::Trajectory drivenTrajectory(const Environment& env, double horizon);
+/// Constant speed along the ego's lane over the horizon.
+planners::Trajectory coastingTrajectory(const Environment& env, double horizon);
 /// A stop in the lane within the nominal planner's bounds (its minimum acceleration and jerk).
 planners::Trajectory nominalStop(const Environment& env);
 

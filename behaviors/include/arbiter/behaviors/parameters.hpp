@@ -125,7 +125,8 @@ struct IntersectionParameters {
   /// s: the ego's own time to clear the conflict zone is added to the gap check.
   double clearanceMargin = 1.0;
   /// m: a pedestrian within this distance of a crosswalk on the path, moving towards it or
-  /// predicted to enter it within `pedestrianHorizon`, blocks the crosswalk.
+  /// predicted to enter it within `pedestrianHorizon`, blocks the crosswalk (one standing still
+  /// only within 0.5 m of the lane: waiting on the kerb is not stepping out).
   double pedestrianMargin = 2.0;
   double pedestrianHorizon = 4.0;
   /// Creep at a blocked view (occlusion): the ego advances at `creepSpeed` to the conflict zone's
