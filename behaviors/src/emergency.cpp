@@ -49,6 +49,7 @@ Threat emergencyThreat(const Environment& env, const Parameters& params, ThreatB
   const auto judged = basis == ThreatBasis::Driven ? drivenTrajectory(env, p.ttcThreshold) : coastingTrajectory(env, p.ttcThreshold);
   const auto driven = firstCollision(env, timedPoses(judged, p.ttcThreshold));
   if (!driven) return threat;
+  threat.predicted = true;
   threat.object = driven->object;
   threat.timeToCollision = driven->time - env.time;
   const auto stop = firstCollision(env, timedPoses(nominalStop(env), p.horizon));
@@ -72,7 +73,7 @@ bool EmergencyStop::invocation(const Environment& env, Time) { return emergencyT
 
 bool EmergencyStop::commitment(const Environment& env, Time) {
   // Until a nominal stop can take over (the threat is gone or can be braked for normally).
-  return emergencyThreat(env, params(), ThreatBasis::Coasting).needed;
+  return emergencyThreat(env, params(), ThreatBasis::Coasting).predicted;
 }
 
 Command EmergencyStop::command(const Environment& env, Time) {
@@ -99,6 +100,9 @@ EvadeObject::EvadeObject(std::string name, std::shared_ptr<const Parameters> par
 bool EvadeObject::invocation(const Environment& env, Time) { return emergencyThreat(env, params()).needed; }
 
 bool EvadeObject::commitment(const Environment& env, Time) {
+  // Unlike the stop, the evasion holds only while a nominal stop would not avoid the collision:
+  // held for as long as a collision is predicted, it re-chose weaker swerves each tick as the
+  // pedestrian walked on and hit it in evade-pedestrian (test/simulation/scenario_test.cpp).
   if (emergencyThreat(env, params(), ThreatBasis::Coasting).needed) return true;
   // The threat is gone: stay until the lateral move has ended and the ego heads along its lane.
   if (maneuverEnd_ && env.time < *maneuverEnd_) return true;

@@ -1,5 +1,5 @@
 // Closed-loop speed: the town's default drives (experiment and full graph, 24 traffic vehicles
-// and 8 pedestrians) for a fixed stretch of simulated time, reported as realtime_factor
+// and 8 pedestrians) for a fixed stretch of simulated time or the whole route, reported as realtime_factor
 // (simulated seconds per CPU second; issue #13 asks for >= 50). docs/performance.md records it.
 
 #include <benchmark/benchmark.h>
@@ -34,6 +34,8 @@ void BM_FullDrive(benchmark::State& state) { driveFor(state, arbiter::behaviors:
 
 }  // namespace
 
-BENCHMARK(BM_ExperimentDrive)->Arg(120)->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK(BM_FullDrive)->Arg(120)->Unit(benchmark::kMillisecond)->Iterations(3);
+// 120 s of simulated time, and the whole default route (the drive ends parked at the goal long
+// before the 3,600 s limit).
+BENCHMARK(BM_ExperimentDrive)->Arg(120)->Arg(3600)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_FullDrive)->Arg(120)->Arg(3600)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_MAIN();

@@ -18,7 +18,8 @@ namespace arbiter::behaviors {
 
 /// What the emergency check found.
 struct Threat {
-  bool needed = false;
+  bool needed = false;     ///< a collision is predicted, and a nominal stop does not avoid it
+  bool predicted = false;  ///< a collision is predicted (whatever a nominal stop would do)
   std::optional<Id> object;      ///< the object of the first predicted collision
   double timeToCollision = 0.0;  ///< s
   std::string why;               ///< one line, e.g. "collision with pedestrian 7 in 1.6 s; a nominal stop hits it too"
@@ -30,10 +31,12 @@ enum class ThreatBasis {
   Coasting, ///< constant speed along the lane: what happens without the emergency maneuver
 };
 
-/// The shared invocation (basis Driven) and commitment (basis Coasting) of the emergency
-/// maneuvers. The commitment judges the coasting ego, not the trajectory driven now: that is
-/// the maneuver's own, which avoids the collision by construction, and judging it ended the
-/// maneuver after one tick (then the next nominal trajectory collided again: an oscillation).
+/// The shared invocation (`needed`, basis Driven) and the commitments (basis Coasting) of the
+/// emergency maneuvers. The commitments judge the coasting ego, not the trajectory driven now
+/// (the maneuver's own, which avoids the collision by construction). EmergencyStop holds while a
+/// collision is `predicted` at all: judging whether a nominal stop would avoid it (true once it
+/// has braked) ended the stop after one tick, SafeStop's gentler braking took over, and the next
+/// tick was an emergency again. EvadeObject holds while the threat is `needed` (see there).
 Threat emergencyThreat(const Environment& env, const Parameters& params, ThreatBasis basis = ThreatBasis::Driven);
 /// The trajectory the ego drives now: the snapshot's, else constant speed along its lane.
 planners::Trajectory drivenTrajectory(const Environment& env, double horizon);
