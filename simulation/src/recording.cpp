@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -99,8 +101,10 @@ TraceHeader parseHeader(std::string_view line) {
   return h;
 }
 
-std::string writeTick(const behaviors::Environment& env, const std::vector<bool>& known,
-                      const arbitration::DecisionTrace& trace) {
+namespace {
+
+/// The snapshot part of a tick line (everything but the decision), exact.
+Json snapshotJson(const behaviors::Environment& env, const std::vector<bool>& known, const arbitration::DecisionTrace& trace) {
   Json j;
   j["tick"] = trace.tick;
   j["time"] = env.time;
@@ -127,12 +131,155 @@ std::string writeTick(const behaviors::Environment& env, const std::vector<bool>
   for (const auto& l : env.trafficLights) lights.push_back({l.id, std::string(behaviors::toString(l.color))});
   j["lights"] = std::move(lights);
   j["parkingGoal"] = env.parkingGoal.has_value();  // handed out at the route's goal lanelet
+  return j;
+}
+
+/// The line: the snapshot's JSON, then the decision trace as the kernel's writer wrote it.
+std::string withDecision(const Json& j, const arbitration::DecisionTrace& trace) {
   std::string text = j.dump();
   text.pop_back();  // the closing brace: the decision trace goes in as it is written
   text += ",\"decision\":";
   text += verification::writeTraceLine(trace);
   text += '}';
   return text;
+}
+
+// ----- the viewer's fields: rounded and decimated ------------------------------------------
+
+/// How far a decimated polyline may leave the original, m.
+constexpr double kDecimationTolerance = 0.05;
+
+/// v to `per` steps per unit, as the closest double to the decimal (so it prints short).
+double rounded(double v, double per) { return std::round(v * per) / per; }
+double cm(double v) { return rounded(v, 100.0); }
+
+double distanceToSegment(Point2 p, Point2 a, Point2 b) {
+  const Point2 ab = b - a;
+  const double len2 = geometry::dot(ab, ab);
+  const double u = len2 > 0.0 ? std::clamp(geometry::dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+  return geometry::distance(p, a + ab * u);
+}
+
+/// Indices of the points to keep (Douglas-Peucker, iterative): the first, the last, and every
+/// point farther than the tolerance from the segment between its kept neighbours.
+std::vector<std::size_t> decimate(const std::vector<Point2>& points, double tolerance) {
+  const std::size_t n = points.size();
+  if (n <= 2) {
+    std::vector<std::size_t> all(n);
+    for (std::size_t i = 0; i < n; ++i) all[i] = i;
+    return all;
+  }
+  std::vector<bool> keep(n, false);
+  keep.front() = keep.back() = true;
+  std::vector<std::pair<std::size_t, std::size_t>> stack{{0, n - 1}};
+  while (!stack.empty()) {
+    const auto [a, b] = stack.back();
+    stack.pop_back();
+    double worst = -1.0;
+    std::size_t at = a;
+    for (std::size_t i = a + 1; i < b; ++i) {
+      const double d = distanceToSegment(points[i], points[a], points[b]);
+      if (d > worst) {
+        worst = d;
+        at = i;
+      }
+    }
+    if (worst > tolerance) {
+      keep[at] = true;
+      stack.emplace_back(a, at);
+      stack.emplace_back(at, b);
+    }
+  }
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (keep[i]) out.push_back(i);
+  }
+  return out;
+}
+
+Json polylineJson(const geometry::Polyline& line) {
+  Json out = Json::array();
+  const auto& pts = line.points();
+  for (const std::size_t i : decimate(pts, kDecimationTolerance)) out.push_back({cm(pts[i].x), cm(pts[i].y)});
+  return out;
+}
+
+Json trajectoryJson(const planners::Trajectory& trajectory) {
+  std::vector<Point2> xy;
+  for (const auto& p : trajectory.points) xy.push_back({p.position.x(), p.position.y()});
+  Json out = Json::array();
+  for (const std::size_t i : decimate(xy, kDecimationTolerance)) {
+    const auto& p = trajectory.points[i];
+    out.push_back({rounded(p.time, 1000.0), cm(p.position.x()), cm(p.position.y()), rounded(p.heading, 1000.0),
+                   cm(p.speed), cm(p.acceleration)});
+  }
+  return out;
+}
+
+Json predictedJson(const behaviors::Object& o) {
+  std::vector<Point2> xy;
+  for (const auto& s : o.prediction) xy.push_back(s.pose.position);
+  Json out = Json::array();
+  for (const std::size_t i : decimate(xy, kDecimationTolerance)) {
+    const auto& s = o.prediction[i];
+    out.push_back({rounded(s.t, 1000.0), cm(s.pose.position.x), cm(s.pose.position.y)});
+  }
+  return out;
+}
+
+/// A number, or the kernel trace's strings for the values JSON has no number for.
+Json finiteOrName(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return v;
+}
+
+}  // namespace
+
+std::string writeTick(const behaviors::Environment& env, const std::vector<bool>& known,
+                      const arbitration::DecisionTrace& trace) {
+  return withDecision(snapshotJson(env, known, trace), trace);
+}
+
+std::string TickWriter::write(const behaviors::Environment& env, const std::vector<bool>& known,
+                              const arbitration::DecisionTrace& trace, const behaviors::Command* command,
+                              const behaviors::SharedMemory* memory) {
+  Json j = snapshotJson(env, known, trace);
+  for (std::size_t i = 0; i < env.objects.size(); ++i) {
+    const bool isKnown = i < known.size() && known[i];
+    if (!isKnown && env.objects[i].prediction.size() >= 2) j["objects"][i]["predicted"] = predictedJson(env.objects[i]);
+  }
+  if (command != nullptr) {
+    // Without a trajectory the simulator keeps driving the last one: it stays in force.
+    if (command->hasTrajectory()) {
+      Json t = trajectoryJson(command->trajectory);
+      std::string text = t.dump();
+      if (text != lastTrajectory_) {
+        j["trajectory"] = std::move(t);
+        lastTrajectory_ = std::move(text);
+      }
+    }
+    Json c;  // null: a command without a corridor (parking, emergency maneuvers)
+    if (command->corridor) {
+      const auto& corridor = command->corridor->corridor;
+      c = Json{{"left", polylineJson(corridor.left)}, {"right", polylineJson(corridor.right)},
+               {"reference", polylineJson(corridor.reference)}};
+    }
+    std::string text = c.dump();
+    if (text != lastCorridor_) {
+      j["corridor"] = std::move(c);
+      lastCorridor_ = std::move(text);
+    }
+  }
+  if (memory != nullptr) {
+    Json damage = Json::object();
+    for (const auto& [name, record] : memory->damage) {
+      // The records of this tick: the options whose command was asked for at this time.
+      if (record.time == env.time) damage[name] = finiteOrName(record.estimate.total);
+    }
+    if (!damage.empty()) j["damage"] = std::move(damage);
+  }
+  return withDecision(j, trace);
 }
 
 RecordedTick parseTick(std::string_view line) {

@@ -93,6 +93,7 @@ struct Simulation::Impl {
   std::unique_ptr<Traffic> traffic;
   Random noise;
   std::function<void(const std::string&)> sink;
+  TickWriter recorder;
   bool headerWritten = false;
 
   planners::Trajectory trajectory;
@@ -252,7 +253,7 @@ struct Simulation::Impl {
     rec.decisionPoint = rec.behavior != lastBehavior;
     lastBehavior = rec.behavior;
     if (!rec.behavior.empty()) sum.behaviors[rec.behavior] += config.decisionPeriod;
-    if (sink) sink(writeTick(env, known, trace));
+    if (sink) sink(recorder.write(env, known, trace, decision.decided() ? &*decision.command : nullptr, stack.memory.get()));
 
     // Measures of the tick: lane changes, leaving the road, time to collision, jerk.
     if (env.egoLanelet && lastLanelet && *env.egoLanelet != *lastLanelet) {

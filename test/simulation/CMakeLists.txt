@@ -1,6 +1,7 @@
+find_package(nlohmann_json 3 REQUIRED)
 arbiter_test(simulation_tests
-  SOURCES town_test.cpp lane_corridor_test.cpp vehicle_test.cpp idm_test.cpp drive_test.cpp
-  LIBRARIES arbiter::simulation)
+  SOURCES town_test.cpp lane_corridor_test.cpp vehicle_test.cpp idm_test.cpp drive_test.cpp recording_test.cpp
+  LIBRARIES arbiter::simulation nlohmann_json::nlohmann_json)
 
 # `arbiter map generate` writes a file that `arbiter map info` reads back strictly (exit 0), with
 # the town's parking lots and traffic lights; a missing --out is a usage error (exit 2).

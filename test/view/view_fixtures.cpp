@@ -6,7 +6,11 @@
 //   OUT/full/trace.jsonl + summary.json    the same with the full graph behind a slow car;
 //   OUT/batch/{east,west}/trace.jsonl      two shorter drives, as a CommonRoad batch lays them out;
 //   OUT/large/graph.json + trace.jsonl     a 2,002-node abstract graph over 40 ticks of seeded
-//       random inputs, with a noThrow contract breached at tick 20.
+//       random inputs, with a noThrow contract breached at tick 20;
+//   OUT/emergency/trace.jsonl + summary.json  a real closed-loop drive (simulation::Simulation,
+//       the recording of `arbiter drive`) of the full graph through the town scenario
+//       evade-pedestrian, started on the scenario's lane 110 m before the pedestrian at 10 m/s
+//       rather than in the route's parking lot, so that the emergency options are evaluated.
 // The drive trace lines follow simulation/recording.hpp's format (header, then per tick time,
 // ego, objects, lights and the decision trace) plus the fields the viewer draws when present:
 // "trajectory" ([t, x, y, yaw, v, a] rows), "corridor" ({"left", "right"} polylines, written
@@ -26,6 +30,8 @@
 
 #include "arbiter/arbitration/abstract.hpp"
 #include "arbiter/behaviors/graphs.hpp"
+#include "arbiter/simulation/drive.hpp"
+#include "arbiter/simulation/scenario.hpp"
 #include "arbiter/simulation/town.hpp"
 #include "arbiter/verification/format.hpp"
 
@@ -251,6 +257,30 @@ void writeLarge(const fs::path& dir) {
 
 }  // namespace
 
+/// The full graph's drive through evade-pedestrian, with `arbiter drive`'s recording.
+void writeEmergency(const fs::path& dir, const sim::Town& town) {
+  fs::create_directories(dir);
+  sim::DriveRequest request;
+  request.scenario = "evade-pedestrian";
+  sim::DriveSetup setup = sim::makeDriveSetup(request);
+  // The scenario's lane (scenario.cpp: the pedestrian steps out 150 m along it).
+  const auto& lane = setup.map->map().directedAt({town.info.place("A west lane 0 W-K1"), false}).centre;
+  setup.start = {lane.pointAt(40.0), lane.headingAt(40.0)};
+  setup.startSpeed = 10.0;
+  auto scenario = sim::makeTownScenario(request.scenario, town.info, setup.map);
+  sim::SimulationConfig config;
+  config.graph = beh::GraphKind::Full;
+  config.scenario = request.scenario;
+  config.seed = 1;
+  config.traffic.vehicles = 0;
+  config.timeLimit = 16.0;
+  sim::Simulation simulation(std::move(setup), config, std::move(scenario));
+  std::ofstream trace(dir / "trace.jsonl");
+  simulation.setTraceSink([&](const std::string& line) { trace << line << '\n'; });
+  simulation.run();
+  std::ofstream(dir / "summary.json") << sim::summaryJson(simulation.summary());
+}
+
 int main(int argc, char** argv) {
   if (argc != 2) {
     std::cerr << "usage: view_fixtures OUT_DIR\n";
@@ -267,6 +297,7 @@ int main(int argc, char** argv) {
   writeDrive(outDir / "batch" / "west", town, map, {beforeE, 6.0, 8});
   writeDrive(outDir / "full", town, map, {beforeE, 6.0, 48, 45.0, 0.0, beh::GraphKind::Full});
   writeLarge(outDir / "large");
+  writeEmergency(outDir / "emergency", town);
   std::cout << "wrote " << outDir.string() << '\n';
   return 0;
 }

@@ -1,7 +1,7 @@
 // The map at the selected tick, as SVG in the map frame (metres, y up): lanelets, the route, the
 // path driven so far coloured by the behavior in control, the ego with its corridor and
 // trajectory, the other objects with their predictions.
-import { corridorAt, selectedLeaf, behaviorColor } from './model.js';
+import { corridorAt, trajectoryAt, predictionOf, selectedLeaf, behaviorColor } from './model.js';
 
 const SVG = 'http://www.w3.org/2000/svg';
 
@@ -114,12 +114,17 @@ export class MapView {
       const outline = corridor.left.concat([...corridor.right].reverse());
       el('polygon', { class: 'corridor', points: pairPoints(outline) }, this.dynamic);
     }
-    if (t.trajectory && t.trajectory.length > 1) {
-      el('polyline', { class: 'trajectory', points: pairPoints(t.trajectory.map((p) => [p[1], p[2]])) }, this.dynamic);
+    if (corridor && corridor.reference && corridor.reference.length > 1) {
+      el('polyline', { class: 'reference', points: pairPoints(corridor.reference) }, this.dynamic);
+    }
+    const trajectory = trajectoryAt(this.ticks, i);
+    if (trajectory && trajectory.length > 1) {
+      el('polyline', { class: 'trajectory', points: pairPoints(trajectory.map((p) => [p[1], p[2]])) }, this.dynamic);
     }
     for (const o of t.objects || []) {
-      if (o.prediction && o.prediction.length > 1) {
-        el('polyline', { class: 'prediction', points: pairPoints(o.prediction.map((p) => [p[1], p[2]])) }, this.dynamic);
+      const future = predictionOf(o);
+      if (future && future.length > 1) {
+        el('polyline', { class: 'prediction', points: pairPoints(future.map((p) => [p[1], p[2]])), 'data-id': o.id }, this.dynamic);
       }
       const b = el('polygon', { class: `object ${o.type || ''}`, points: box(o.x, o.y, o.yaw, o.length || 4.5, o.width || 1.8), 'data-id': o.id }, this.dynamic);
       el('title', {}, b).textContent = `${o.type || 'object'} ${o.id}: ${(o.speed || 0).toFixed(1)} m/s`;

@@ -136,10 +136,34 @@ export function series(ticks) {
   return { time, speed, acceleration, damageKeys: keys, damage };
 }
 
-/** The corridor in force at tick i: the last one written at or before it (written on change). */
-export function corridorAt(ticks, i) {
-  for (let k = i; k >= 0; k -= 1) if (ticks[k].corridor) return ticks[k].corridor;
+/** The value of `key` in force at tick i: the last one written at or before it (the drive
+ * writes the corridor and the trajectory when they change); null when none was, or when the
+ * last one written is null (a command without a corridor). */
+function inForce(ticks, i, key) {
+  for (let k = Math.min(i, ticks.length - 1); k >= 0; k -= 1) if (ticks[k][key] !== undefined) return ticks[k][key];
   return null;
+}
+
+/** The corridor in force at tick i. */
+export function corridorAt(ticks, i) {
+  return inForce(ticks, i, 'corridor');
+}
+
+/** The rows [t, x, y, ...] of the trajectory in force at tick i, from the row before the tick's
+ * time on (the part already driven is left out). */
+export function trajectoryAt(ticks, i) {
+  const rows = inForce(ticks, i, 'trajectory');
+  if (!rows) return null;
+  const now = ticks[i].time;
+  let first = 0;
+  while (first + 1 < rows.length && rows[first + 1][0] <= now) first += 1;
+  return rows.slice(first);
+}
+
+/** An object's future as [[t, x, y], ...]: the recorded one ("prediction") or the drive's
+ * model's ("predicted"); null when the tick has neither. */
+export function predictionOf(object) {
+  return object.prediction || object.predicted || null;
 }
 
 /** Node indices whose name contains `query` (case-insensitive); none for an empty query. */

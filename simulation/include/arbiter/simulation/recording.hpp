@@ -16,6 +16,15 @@
 // An object whose future is known (a recorded CommonRoad obstacle) carries "prediction":
 // [[t,x,y,yaw,v],...]; the others are predicted again by the drive's prediction model.
 //
+// For the viewer (docs/viewer.md), TickWriter adds what the replay does not read: the other
+// objects' predictions by the drive's model ("predicted": [[t,x,y],...]), the decision's
+// trajectory ("trajectory": [[t,x,y,yaw,v,a],...]) and corridor ("corridor": {"left","right",
+// "reference"}: [[x,y],...], null for a command without one), each written only when it differs
+// from the last one written (the last one written stays in force, as the simulator keeps driving
+// its last trajectory), and the expected damage of the emergency options evaluated this tick
+// ("damage": {"EmergencyStop": 0.12, ...}). These are rounded (positions to centimetres) and
+// decimated: a polyline keeps only the points that leave it more than 5 cm off its shape.
+//
 // replayDriveTrace runs the recorded snapshots through a fresh graph of the same kind and
 // parameters and compares each tick's decision trace with the recorded one.
 
@@ -29,6 +38,8 @@
 #include <vector>
 
 #include "arbiter/arbitration/trace.hpp"
+#include "arbiter/behaviors/command.hpp"
+#include "arbiter/behaviors/driving_behaviors.hpp"
 #include "arbiter/behaviors/environment.hpp"
 #include "arbiter/geometry/projection.hpp"
 
@@ -56,6 +67,20 @@ TraceHeader parseHeader(std::string_view line);
 std::string writeTick(const behaviors::Environment& env, const std::vector<bool>& known,
                       const arbitration::DecisionTrace& trace);
 
+/// The tick lines of one drive with the viewer's fields. `command` is the decision's (null
+/// without a decision); `memory` the stack's, whose damage records of this tick's time are the
+/// emergency options evaluated this tick (null: no "damage").
+class TickWriter {
+ public:
+  std::string write(const behaviors::Environment& env, const std::vector<bool>& known,
+                    const arbitration::DecisionTrace& trace, const behaviors::Command* command,
+                    const behaviors::SharedMemory* memory);
+
+ private:
+  std::string lastTrajectory_;
+  std::string lastCorridor_ = "null";  ///< nothing written yet counts as no corridor
+};
+
 struct RecordedTick {
   std::uint64_t tick = 0;
   double time = 0.0;
@@ -65,6 +90,7 @@ struct RecordedTick {
   std::vector<behaviors::TrafficLightState> lights;
   bool parkingGoal = true;  ///< the header's parking goal was known to the behaviors this tick
   std::string decision;  ///< the decision trace's JSON, re-serialized canonically
+  // The viewer's fields are accepted and not read: the replay recomputes all of them.
 };
 
 /// Throws std::runtime_error naming the problem.

@@ -3,7 +3,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
   flattenGraph, activePath, segments, nextBehaviorChange, nextFallback, nextBreach, recordText,
-  series, corridorAt, search, initiallyExpanded, behaviorColor, isFallback,
+  series, corridorAt, trajectoryAt, predictionOf, search, initiallyExpanded, behaviorColor, isFallback,
 } from '../../src/model.js';
 
 const graph = {
@@ -79,6 +79,26 @@ test('the corridor in force is the last one written', () => {
   const ticks = [tick(0, 2, { corridor: { left: [[0, 1]], right: [[0, -1]] } }), tick(1, 2), tick(2, 3, { corridor: { left: [[5, 1]], right: [[5, -1]] } })];
   assert.deepEqual(corridorAt(ticks, 1).left, [[0, 1]]);
   assert.deepEqual(corridorAt(ticks, 2).left, [[5, 1]]);
+  // null: the command in force has no corridor (an emergency maneuver), until one is written.
+  const none = [...ticks, tick(3, 4, { corridor: null }), tick(4, 4)];
+  assert.equal(corridorAt(none, 4), null);
+  assert.equal(corridorAt([tick(0, 2)], 0), null);
+});
+
+test('the trajectory in force is the last one written, from the row before the tick\'s time on', () => {
+  const rows = [[0, 0, 0], [0.5, 5, 0], [1, 10, 0], [1.5, 15, 0]];
+  const ticks = [tick(0, 2, { trajectory: rows }), tick(1, 2), tick(2, 2), tick(3, 2, { trajectory: [[1.5, 20, 0], [2, 25, 0]] })];
+  assert.deepEqual(trajectoryAt(ticks, 0), rows);
+  assert.deepEqual(trajectoryAt(ticks, 1), rows.slice(1), 'tick 1 is at t = 0.5 s');
+  assert.deepEqual(trajectoryAt(ticks, 2), rows.slice(2));
+  assert.deepEqual(trajectoryAt(ticks, 3)[0], [1.5, 20, 0]);
+  assert.equal(trajectoryAt([tick(0, 2)], 0), null);
+});
+
+test('an object\'s future is its recorded prediction, else the drive model\'s', () => {
+  assert.deepEqual(predictionOf({ prediction: [[0, 1, 2, 0, 3]], predicted: [[0, 9, 9]] }), [[0, 1, 2, 0, 3]]);
+  assert.deepEqual(predictionOf({ predicted: [[0, 9, 9]] }), [[0, 9, 9]]);
+  assert.equal(predictionOf({}), null);
 });
 
 test('search matches names case-insensitively; a big graph starts collapsed to its active path', () => {
