@@ -1,7 +1,9 @@
 # The viewer (tools/view, tools/src/view_command.cpp; docs/viewer.md).
 #  - view_fixtures writes a short drive of the real experiment graph on the embedded town, a
-#    two-run batch and a 2,002-node abstract graph's trace (fixture view_traces);
-#  - view.pages runs `arbiter view` on them (fixture view_pages);
+#    two-run batch, a 2,002-node abstract graph's trace and a closed-loop drive through
+#    evade-pedestrian (fixture view_traces);
+#  - view.pages runs `arbiter view` on them, view.real_drive runs a real `arbiter drive` and
+#    views it (fixture view_pages);
 #  - cli.view_* check bad input (exit 2, the file, the line and what is wrong);
 #  - view.unit (node --test) and view.lint (eslint) check the page's sources;
 #  - view.browser loads the pages in Debian's chromium (puppeteer-core): skipped with a message
@@ -50,15 +52,25 @@ arbiter_cli_test(view_unknown_graph EXIT 2 ERROR "unknown graph kind \"tiny\""
 
 set(pages ${CMAKE_CURRENT_BINARY_DIR}/pages)
 add_test(NAME view.pages COMMAND sh -c
-  "set -e; rm -rf '${pages}'; mkdir -p '${pages}'; cp -r '${out}/drive' '${out}/full' '${out}/batch' '${out}/large' '${pages}/'; \
+  "set -e; rm -rf '${pages}'; mkdir -p '${pages}'; cp -r '${out}/drive' '${out}/full' '${out}/batch' '${out}/large' '${out}/emergency' '${pages}/'; \
    $<TARGET_FILE:arbiter> view '${pages}/drive' | grep -q 'drive/view.html'; \
    $<TARGET_FILE:arbiter> view '${pages}/full' | grep -q 'full/view.html'; \
    $<TARGET_FILE:arbiter> view '${pages}/batch' | grep -q 'batch/index.html'; \
    test -s '${pages}/batch/east/view.html'; test -s '${pages}/batch/west/view.html'; \
    $<TARGET_FILE:arbiter> view '${pages}/large/trace.jsonl' --out '${pages}/large/view.html'; \
+   $<TARGET_FILE:arbiter> view '${pages}/emergency' | grep -q 'emergency/view.html'; \
    grep -q 'id=\"arbiter-view-data\"' '${pages}/drive/view.html'; \
    ! grep -q 'src=\"http' '${pages}/drive/view.html'")
 set_tests_properties(view.pages PROPERTIES FIXTURES_REQUIRED view_traces FIXTURES_SETUP view_pages)
+# A real `arbiter drive` (the experiment graph on the town's default route, 55 s: FollowEgoLane,
+# then SafeStop) and its page. The drive's own verdict (exit 0 or 1) is the drive tests' business;
+# here it must run and write a trace that `arbiter view` reads.
+add_test(NAME view.real_drive COMMAND sh -c
+  "set -e; rm -rf '${pages}/real'; \
+   status=0; $<TARGET_FILE:arbiter> drive --graph experiment --time-limit 55 --out '${pages}/real' || status=$?; \
+   [ $status -le 1 ]; \
+   $<TARGET_FILE:arbiter> view '${pages}/real' | grep -q 'real/view.html'")
+set_tests_properties(view.real_drive PROPERTIES FIXTURES_REQUIRED view_pages FIXTURES_SETUP view_real)
 
 add_test(NAME view.unit COMMAND ${ARBITER_NODE} --test ${view_dir}/test/unit/)
 add_test(NAME view.lint COMMAND ${view_dir}/node_modules/.bin/eslint --max-warnings 0 src test build.mjs eslint.config.mjs
@@ -66,5 +78,5 @@ add_test(NAME view.lint COMMAND ${view_dir}/node_modules/.bin/eslint --max-warni
 
 # The browser tests: exit 77 (skipped) with a message when chromium is missing.
 add_test(NAME view.browser COMMAND ${ARBITER_NODE} ${view_dir}/test/browser.mjs ${pages} ${CMAKE_CURRENT_BINARY_DIR}/screenshots $<TARGET_FILE:arbiter>)
-set_tests_properties(view.browser PROPERTIES FIXTURES_REQUIRED view_pages SKIP_RETURN_CODE 77 TIMEOUT 300
+set_tests_properties(view.browser PROPERTIES FIXTURES_REQUIRED "view_pages;view_real" SKIP_RETURN_CODE 77 TIMEOUT 300
   RUN_SERIAL TRUE)

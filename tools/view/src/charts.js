@@ -35,7 +35,7 @@ export class Charts {
         if (idx !== null && idx !== undefined) onPick(idx);
       });
     };
-    const add = (id, title, data, names, colors) => {
+    const add = (id, title, data, names, colors, points = false) => {
       const div = document.createElement('div');
       div.className = 'chart';
       div.id = id;
@@ -47,7 +47,9 @@ export class Charts {
         legend: { live: false },
         plugins: [marker(() => this.selected)],
         scales: { x: { time: false } },
-        series: [{ label: 't (s)' }, ...names.map((n, k) => ({ label: n, stroke: colors[k % colors.length], width: 1.5 }))],
+        series: [{ label: 't (s)' }, ...names.map((n, k) => ({
+          label: n, stroke: colors[k % colors.length], width: 1.5, ...(points ? { points: { show: true, size: 5, fill: colors[k % colors.length] } } : {}),
+        }))],
         axes: [{ label: 't (s)' }, { size: 46 }],
       };
       const plot = new uPlot(opts, data, div);
@@ -57,7 +59,8 @@ export class Charts {
     add('chart-speed', 'speed (m/s) and acceleration (m/s\u00b2)', [s.time, s.speed, s.acceleration],
       ['speed m/s', 'acceleration m/s\u00b2'], ['#1f77b4', '#ff7f0e']);
     if (s.damageKeys.length > 0) {
-      add('chart-damage', 'expected damage', [s.time, ...s.damage], s.damageKeys, ['#d62728', '#9467bd', '#8c564b', '#2ca02c']);
+      // Dots: an option is evaluated only in some ticks, and a lone value has no line to draw.
+      add('chart-damage', 'expected damage (where evaluated)', [s.time, ...s.damage], s.damageKeys, ['#d62728', '#9467bd', '#8c564b', '#2ca02c'], true);
     } else {
       const note = document.createElement('p');
       note.className = 'note';
@@ -65,6 +68,13 @@ export class Charts {
       note.textContent = 'No expected-damage values in this trace.';
       container.appendChild(note);
     }
+  }
+
+  /** What each chart draws: its series labels and data columns (for the tests). */
+  drawn() {
+    const out = {};
+    for (const p of this.plots) out[p.root.parentElement.id] = { labels: p.series.map((x) => x.label), data: p.data };
+    return out;
   }
 
   show(time) {

@@ -176,6 +176,7 @@ function start() {
     nodes,
     ticks,
     recordText,
+    charts: () => (charts ? charts.drawn() : {}),
     renderMs: performance.now() - started,
   };
   document.body.dataset.ready = '1';

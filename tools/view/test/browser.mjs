@@ -2,7 +2,8 @@
 // browser). Run by ctest (test/view) after `arbiter view` wrote the pages:
 //   node browser.mjs PAGES_DIR SCREENSHOT_DIR [ARBITER]
 // PAGES_DIR holds drive/ (a short drive of the experiment graph on the embedded town),
-// batch/ (two runs and index.html) and large/ (a 2,002-node graph). The expected values come
+// batch/ (two runs and index.html), large/ (a 2,002-node graph), real/ (`arbiter drive` of the
+// experiment graph) and emergency/ (the simulator through evade-pedestrian). The expected values come
 // from the trace files themselves, never from the page. Exit 0 passed, 1 failed, 77 skipped
 // (no chromium).
 import { existsSync, mkdirSync, readFileSync } from 'node:fs';
@@ -232,6 +233,148 @@ await check('a screenshot of the drive page matches its structure (counts and po
   await page.close();
 });
 
+// Real drives: real/ is `arbiter drive --graph experiment` (the CLI, in the test setup),
+// emergency/ the full graph's closed loop through evade-pedestrian (view_fixtures). Every
+// expectation is computed here from the trace file.
+
+/** The tick lines of a drive trace (header first), as written. */
+function readLines(file) {
+  const lines = readFileSync(file, 'utf8').split('\n').filter((l) => l.trim()).map((l) => JSON.parse(l));
+  return { header: lines[0], ticks: lines.slice(1) };
+}
+
+/** The value of `key` in force at tick i: the last one written at or before it. */
+function inForce(ticks, i, key) {
+  for (let k = i; k >= 0; k -= 1) if (key in ticks[k]) return ticks[k][key];
+  return null;
+}
+
+/** Ticks where `pred(i)` holds, after a first tick: what a chain of jumps from tick 0 visits. */
+const where = (n, pred) => Array.from({ length: n }, (_, i) => i).filter((i) => i > 0 && pred(i));
+
+/** Presses a jump button from tick 0 until it says "no later ...": the indices it landed on. */
+async function jumpChain(page, id) {
+  await scrub(page, 0);
+  const visited = [];
+  for (;;) {
+    const before = await page.evaluate(() => window.arbiterView.index);
+    await page.click(id);
+    const after = await page.evaluate(() => window.arbiterView.index);
+    const note = await page.$eval('#jump-note', (e) => e.textContent);
+    if (note.startsWith('no later')) {
+      assert.equal(after, before, `${id}: "no later" leaves the tick where it was`);
+      return visited;
+    }
+    assert.ok(after > before, `${id} moves forward (${before} -> ${after})`);
+    visited.push(after);
+  }
+}
+
+/** Numbers of an SVG points attribute as [[x, y], ...]. */
+const pointsOf = (text) => text.trim().split(/\s+/).map((p) => p.split(',').map(Number));
+const near = (a, b, tol, what) => assert.ok(Math.abs(a - b) <= tol, `${what}: ${a} vs ${b}`);
+
+async function checkRealDrive(dir, { wantDamage }) {
+  const trace = readLines(path.join(pagesDir, dir, 'trace.jsonl'));
+  const { ticks, header } = trace;
+  const names = header.nodes;
+  const leaf = (i) => (ticks[i].decision.decided ? ticks[i].decision.selectedLeaf : -1);
+  const url = `file://${path.resolve(pagesDir, dir, 'view.html')}`;
+
+  await check(`${dir}: the page shows the real drive's ticks, its ego, corridor, trajectory and predictions`, async () => {
+    const { page, errors } = await open(url);
+    assert.deepEqual(errors, []);
+    assert.equal(await page.evaluate(() => window.arbiterView.ticks.length), ticks.length);
+    assert.ok(ticks.length >= 100, `a real drive of ${ticks.length} ticks`);
+    let corridors = 0;
+    let trajectories = 0;
+    let predictions = 0;
+    for (let i = 0; i < ticks.length; i += i < 80 || ticks[i].damage ? 1 : 7) {
+      await scrub(page, i);
+      const t = ticks[i];
+      const label = await page.$eval('#tick-label', (e) => e.textContent);
+      assert.ok(label.startsWith(`tick ${t.tick} \u00b7 t=${t.time.toFixed(2)} s \u00b7 ${leaf(i) >= 0 ? names[leaf(i)] : 'no decision'}`), `tick ${i}: ${label}`);
+      const shown = await page.evaluate(() => {
+        const pts = (sel) => [...document.querySelectorAll(sel)].map((e) => e.getAttribute('points'));
+        return { ego: pts('#map-svg #ego'), corridor: pts('#map-svg polygon.corridor'), reference: pts('#map-svg polyline.reference'),
+          trajectory: pts('#map-svg polyline.trajectory'), prediction: pts('#map-svg polyline.prediction') };
+      });
+      // The ego: its drawn box is centred on the trace's position.
+      assert.equal(shown.ego.length, 1, `tick ${i}: one ego`);
+      const corners = pointsOf(shown.ego[0]);
+      near(corners.reduce((a, c) => a + c[0], 0) / 4, t.ego.x, 1e-6, `tick ${i}: ego x`);
+      near(corners.reduce((a, c) => a + c[1], 0) / 4, t.ego.y, 1e-6, `tick ${i}: ego y`);
+      // The corridor in force: the left bound, then the right one backwards, as written.
+      const corridor = inForce(ticks, i, 'corridor');
+      if (corridor) {
+        corridors += 1;
+        assert.equal(shown.corridor.length, 1, `tick ${i}: the corridor in force is drawn`);
+        assert.deepEqual(pointsOf(shown.corridor[0]), [...corridor.left, ...[...corridor.right].reverse()], `tick ${i}: corridor`);
+        assert.deepEqual(pointsOf(shown.reference[0]), corridor.reference, `tick ${i}: reference`);
+      } else {
+        assert.equal(shown.corridor.length, 0, `tick ${i}: no corridor in force (a command without one)`);
+      }
+      // The trajectory in force from the row before the tick's time on.
+      const rows = inForce(ticks, i, 'trajectory');
+      if (rows && rows.length > 1) {
+        let first = 0;
+        while (first + 1 < rows.length && rows[first + 1][0] <= t.time) first += 1;
+        const expected = rows.slice(first).map((r) => [r[1], r[2]]);
+        if (expected.length > 1) {
+          trajectories += 1;
+          assert.deepEqual(pointsOf(shown.trajectory[0]), expected, `tick ${i}: trajectory`);
+        }
+      }
+      const futures = t.objects.filter((o) => (o.prediction || o.predicted || []).length > 1).length;
+      predictions += futures;
+      assert.equal(shown.prediction.length, futures, `tick ${i}: one dashed line per object with a future`);
+    }
+    assert.ok(corridors > 0 && trajectories > 0, `corridors (${corridors}) and trajectories (${trajectories}) were checked`);
+    assert.ok(predictions > 0, 'predictions were checked');
+    await page.close();
+  });
+
+  await check(`${dir}: the expected-damage chart shows the values where the emergency was evaluated`, async () => {
+    const { page } = await open(url);
+    const keys = [];
+    for (const t of ticks) for (const k of Object.keys(t.damage || {})) if (!keys.includes(k)) keys.push(k);
+    const drawn = await page.evaluate(() => window.arbiterView.charts());
+    if (!wantDamage) {
+      assert.deepEqual(keys, [], 'this drive has no emergency');
+      assert.equal(drawn['chart-damage'], undefined);
+      assert.ok(await page.$('#chart-damage-none'), 'the page says it has no expected-damage values');
+      await page.close();
+      return;
+    }
+    assert.ok(keys.includes('EmergencyStop') && keys.includes('EvadeObject'), `both emergency options evaluated (${keys})`);
+    const chart = drawn['chart-damage'];
+    assert.ok(chart, 'the damage chart is drawn');
+    assert.deepEqual(chart.labels.slice(1), keys);
+    assert.deepEqual(chart.data[0], ticks.map((t) => t.time));
+    keys.forEach((k, n) => {
+      assert.deepEqual(chart.data[n + 1], ticks.map((t) => (t.damage && k in t.damage ? t.damage[k] : null)), `series ${k}`);
+    });
+    // The speed chart too, tick by tick.
+    assert.deepEqual(drawn['chart-speed'].data[1], ticks.map((t) => t.ego.speed));
+    assert.ok(await page.$('#chart-damage canvas'), 'drawn on a canvas');
+    await page.close();
+  });
+
+  await check(`${dir}: the jumps land on the next behavior change and the next SafeStop, as the trace says`, async () => {
+    const { page } = await open(url);
+    const safeStop = names.indexOf('SafeStop');
+    const changes = where(ticks.length, (i) => leaf(i) !== leaf(i - 1));
+    const fallbacks = where(ticks.length, (i) => leaf(i) === safeStop && leaf(i - 1) !== safeStop);
+    assert.ok(changes.length > 0 && fallbacks.length > 0, `the drive changes behavior (${changes.length}) and falls back to SafeStop (${fallbacks.length})`);
+    assert.deepEqual(await jumpChain(page, '#jump-change'), changes);
+    assert.deepEqual(await jumpChain(page, '#jump-fallback'), fallbacks);
+    await page.close();
+  });
+}
+
+await checkRealDrive('real', { wantDamage: false });
+await checkRealDrive('emergency', { wantDamage: true });
+
 const largePage = `file://${path.resolve(pagesDir, 'large/view.html')}`;
 const large = readTicks(path.join(pagesDir, 'large/trace.jsonl'));
 const largeNames = namesOf(path.join(pagesDir, 'large/graph.json'));
@@ -314,11 +457,12 @@ await check('the pictures for docs/viewer.md are taken', async () => {
   const shots = [
     ['full', 'viewer-drive.png', (ts, names) => ts.findIndex((d) => leafOf(d) === names.indexOf('ChangeLaneLeft'))],
     ['drive', 'viewer-safestop.png', (ts, names) => ts.findIndex((d) => leafOf(d) === names.indexOf('SafeStop'))],
+    ['emergency', 'viewer-emergency.png', (ts, names) => ts.findIndex((d) => leafOf(d) === names.indexOf('EmergencyStop')), 1250],
   ];
   mkdirSync(shotDir, { recursive: true });
-  for (const [dir, file, pick] of shots) {
+  for (const [dir, file, pick, height = 900] of shots) {
     const trace = readTicks(path.join(pagesDir, dir, 'trace.jsonl'));
-    const { page } = await open(`file://${path.resolve(pagesDir, dir, 'view.html')}`, { width: 1400, height: 900 });
+    const { page } = await open(`file://${path.resolve(pagesDir, dir, 'view.html')}`, { width: 1400, height });
     await scrub(page, Math.max(0, pick(trace.decisions, trace.header.nodes)));
     await page.screenshot({ path: path.join(shotDir, file) });
     await page.close();
