@@ -150,7 +150,7 @@ std::string withDecision(const Json& j, const arbitration::DecisionTrace& trace)
 constexpr double kDecimationTolerance = 0.05;
 
 /// v to `per` steps per unit, as the closest double to the decimal (so it prints short).
-double rounded(double v, double per) { return std::round(v * per) / per; }
+double rounded(double v, double per) { return std::round(v * per) / per + 0.0; }  // + 0.0: no -0
 double cm(double v) { return rounded(v, 100.0); }
 
 double distanceToSegment(Point2 p, Point2 a, Point2 b) {

@@ -122,6 +122,12 @@ TEST(Recording, TheCommandsTrajectoryAndCorridorAreWrittenWhenTheyChange) {
   EXPECT_TRUE(maneuver["corridor"].is_null());
   ASSERT_TRUE(maneuver.contains("trajectory"));
   EXPECT_FALSE(Json::parse(writer.write(env, {}, trace, &stop, nullptr)).contains("corridor"));
+  // A value that rounds to zero from below is written as 0, not -0.
+  behaviors::Command level = stop;
+  for (auto& p : level.trajectory.points) p.heading = -0.0001;
+  const std::string text = writer.write(env, {}, trace, &level, nullptr);
+  EXPECT_EQ(text.find("-0.0"), std::string::npos) << text.substr(0, 400);
+  EXPECT_EQ(text.find("-0,"), std::string::npos) << text.substr(0, 400);
 }
 
 TEST(Recording, PredictionsOfTheModelAndTheDamageOfThisTickAreWritten) {

@@ -29,6 +29,8 @@ arbiter_cli_test(view_help EXIT 0 OUTPUT "usage: arbiter view DIR" ARGS view --h
 arbiter_cli_test(view_missing EXIT 2 ERROR "no-such-dir: does not exist" ARGS view ${data}/no-such-dir)
 arbiter_cli_test(view_bad_option EXIT 2 ERROR "unknown option --bogus" ARGS view --bogus ${data})
 arbiter_cli_test(view_bad_port EXIT 2 ERROR "--serve: \"http\" is not a port" ARGS view ${data}/kernel-trace.jsonl --serve http)
+arbiter_cli_test(drive_live_bad_port EXIT 2 ERROR "--live needs a port \\(1-65535\\), not '0'" ARGS drive --live 0)
+arbiter_cli_test(drive_live_not_a_port EXIT 2 ERROR "--live needs a non-negative integer, not 'http'" ARGS drive --live http)
 arbiter_cli_test(view_empty_dir EXIT 2 ERROR "empty-dir: no trace.jsonl in it or in its subfolders" ARGS view ${data}/empty-dir)
 
 if(NOT ARBITER_NODE)

@@ -1,6 +1,7 @@
 // `arbiter drive`: a closed-loop drive (simulation/): the embedded town's default route by
 // default, or a map file with --from/--to or a random route; writes trace.jsonl, summary.json,
-// timeline.svg and map.svg into --out (issue #13).
+// timeline.svg and map.svg into --out (issue #13). --live PORT streams the running drive to the
+// viewer's page on 127.0.0.1:PORT (tools/include/arbiter/tools/view.hpp, docs/viewer.md).
 
 #if defined(ARBITER_HAVE_SIMULATION)
 
@@ -12,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -19,6 +21,7 @@
 #include "arbiter/simulation/recording.hpp"
 #include "arbiter/simulation/scenario.hpp"
 #include "arbiter/tools/subcommand.hpp"
+#include "arbiter/tools/view.hpp"
 
 namespace {
 
@@ -28,13 +31,16 @@ using namespace arbiter::tools;
 constexpr const char* kUsage =
     "usage: arbiter drive [--map FILE] [--from LANELET --to LANELET | --random-route SEED]\n"
     "                     [--scenario NAME] [--graph full|experiment] [--traffic N] [--seed S]\n"
-    "                     [--out DIR] [--json] [--origin LAT,LON] [--lenient] [--time-limit S]\n\n"
+    "                     [--out DIR] [--json] [--origin LAT,LON] [--lenient] [--time-limit S]\n"
+    "                     [--live PORT]\n\n"
     "Drives the behaviors in closed loop: the ego (single-track model and tracking controller),\n"
     "traffic (IDM, MOBIL, right of way, lights), pedestrians and scripted events, decisions at\n"
     "10 Hz with the kernel's run-time checks each tick. Without options: the full graph's default\n"
     "route on the embedded town, with traffic. Writes into --out (default drive-out):\n"
     "trace.jsonl (replays with `arbiter drive --replay DIR/trace.jsonl`), summary.json,\n"
-    "timeline.svg and map.svg. --json prints the summary.\n"
+    "timeline.svg and map.svg. --json prints the summary. --live PORT serves the viewer's page of\n"
+    "the running drive on http://127.0.0.1:PORT/ (localhost only), following the newest tick, and\n"
+    "goes on serving it after the drive until interrupted.\n"
     "scenarios (on the town): evade-pedestrian, evade-blocked, cut-in, blocked-lane, stalled-car\n\n"
     "exit codes: 0 ok, 1 a collision, leaving the road, a tick without a decision, an invariant\n"
     "violation or a contract breach, 2 bad input, 3 internal error\n";
@@ -77,6 +83,7 @@ int runDrive(Args args) {
   bool json = false;
   std::string replay;
   std::optional<int> traffic;
+  std::optional<int> live;
   try {
     for (std::size_t i = 0; i < args.size(); ++i) {
       const std::string_view a = args[i];
@@ -113,6 +120,11 @@ int runDrive(Args args) {
         request.lenient = true;
       } else if (a == "--time-limit") {
         config.timeLimit = real(value(), a);
+      } else if (a == "--live") {
+        const std::string_view v = value();
+        const int port = integer<int>(v, a);
+        if (port < 1 || port > 65535) throw UsageError("--live needs a port (1-65535), not '" + std::string(v) + "'");
+        live = port;
       } else if (a == "--replay") {
         replay = std::string(value());
       } else if (a == "--origin") {
@@ -181,9 +193,27 @@ int runDrive(Args args) {
     std::cerr << "arbiter drive: cannot write into " << out.string() << '\n';
     return kExitBadInput;
   }
+  std::unique_ptr<arbiter::tools::LiveServer> server;
+  if (live) {
+    if (!std::filesystem::exists(arbiter::tools::viewBundlePath())) {
+      std::cerr << "arbiter drive --live: the page script " << arbiter::tools::viewBundlePath().string()
+                << " is missing (arbiter was built without node/npm; see docs/viewer.md)\n";
+      return kExitInternalError;
+    }
+    try {
+      server = std::make_unique<arbiter::tools::LiveServer>(*live, out / "trace.jsonl");
+    } catch (const std::exception& e) {
+      std::cerr << "arbiter drive: --live " << *live << ": " << e.what() << '\n';
+      return kExitBadInput;
+    }
+    std::cout << "live: http://127.0.0.1:" << *live << "/" << std::endl;
+  }
   const double routeLength = setup.route ? setup.route->length() : 0.0;
   sim::Simulation simulation(std::move(setup), config, std::move(scenario));
-  simulation.setTraceSink([&](const std::string& line) { trace << line << '\n'; });
+  simulation.setTraceSink([&](const std::string& line) {
+    trace << line << '\n';
+    if (server) server->push(line);
+  });
   const bool terminal = isatty(fileno(stderr)) != 0;
   simulation.run([&](const sim::TickRecord& r) {
     if (terminal && r.tick % 10 == 0) progressBar(r, routeLength);
@@ -208,6 +238,12 @@ int runDrive(Args args) {
               << summary.ticksWithoutDecision << ", invariant violations " << summary.invariantViolations
               << ", contract breaches " << summary.contractBreaches << ", offroad ticks " << summary.offroadTicks
               << "; wrote " << out.string() << "/{trace.jsonl,summary.json,timeline.svg,map.svg}\n";
+  }
+  if (server) {
+    server->end();
+    std::cout << "live: the drive ended (exit code " << sim::exitCode(summary) << "); still serving http://127.0.0.1:"
+              << *live << "/ until interrupted" << std::endl;
+    for (;;) ::pause();
   }
   return sim::exitCode(summary);
 }

@@ -34,6 +34,7 @@
 #include "arbiter/geometry/load.hpp"
 #include "arbiter/geometry/routing.hpp"
 #include "arbiter/tools/subcommand.hpp"
+#include "arbiter/tools/view.hpp"
 #include "arbiter/verification/format.hpp"
 #if defined(ARBITER_HAVE_BEHAVIORS)
 #include "arbiter/arbitration/describe.hpp"
@@ -231,10 +232,9 @@ struct ViewInput {
   bool withMap = true;
 };
 
-/// The data the page embeds (the "arbiter-view" document, docs/viewer.md).
-Json viewData(const ViewInput& input) {
+/// The data the page embeds (the "arbiter-view" document, docs/viewer.md), of the trace's text.
+Json viewData(const ViewInput& input, const std::string& text) {
   const std::string file = input.trace.string();
-  const std::string text = readText(input.trace);
   std::vector<std::string> lines;
   {
     std::istringstream in(text);
@@ -321,14 +321,7 @@ Json viewData(const ViewInput& input) {
   return data;
 }
 
-/// The bundled page script: $ARBITER_VIEW_BUNDLE, else share/arbiter/view/viewer.js beside the
-/// executable's bin/ (the build tree and the install tree both have it there).
-fs::path bundlePath() {
-  if (const char* env = std::getenv("ARBITER_VIEW_BUNDLE"); env != nullptr && *env != '\0') return env;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return exe.parent_path().parent_path() / "share" / "arbiter" / "view" / "viewer.js";
-}
+fs::path bundlePath() { return arbiter::tools::viewBundlePath(); }
 
 /// Text safe inside a <script> element: "</" cannot close it, "<!--" cannot open a comment.
 std::string scriptSafe(std::string text) {
@@ -523,7 +516,7 @@ int runView(arbiter::tools::Args args) {
 
   std::vector<std::pair<std::string, Json>> written;
   for (std::size_t k = 0; k < runs.size(); ++k) {
-    Json data = viewData(runs[k]);
+    Json data = viewData(runs[k], readText(runs[k].trace));
     writeFile(pages[k], pageHtml(data, bundle));
     std::cout << pages[k].string() << '\n';
     data.erase("map");
@@ -552,6 +545,28 @@ int runViewChecked(arbiter::tools::Args args) {
 }
 
 }  // namespace
+
+namespace arbiter::tools {
+
+// The build tree and the install tree both have the script in share/arbiter/view/ beside bin/.
+fs::path viewBundlePath() {
+  if (const char* env = std::getenv("ARBITER_VIEW_BUNDLE"); env != nullptr && *env != '\0') return env;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return exe.parent_path().parent_path() / "share" / "arbiter" / "view" / "viewer.js";
+}
+
+std::string drivePage(const fs::path& file, const std::string& text, bool live) {
+  const fs::path bundle = viewBundlePath();
+  if (!fs::exists(bundle)) throw std::runtime_error("the page script " + bundle.string() + " is missing (docs/viewer.md)");
+  ViewInput input;
+  input.trace = file;
+  Json data = viewData(input, text);
+  if (live) data["live"] = true;
+  return pageHtml(data, readText(bundle));
+}
+
+}  // namespace arbiter::tools
 
 ARBITER_SUBCOMMAND(view, "a self-contained HTML page that plays back a drive's decisions", runViewChecked);
 

@@ -88,14 +88,14 @@ function start() {
   graphPanel.append(graphTools, summary);
   const graph = new GraphView(graphPanel, nodes, (i) => showDetails(i));
   graphPanel.append(details);
-  const timeline = new Timeline(scrub, ticks, nodes, (i) => select(i));
+  let timeline = new Timeline(scrub, ticks, nodes, (i) => select(i));
   const map = data.map || ticks.some((t) => t.ego) ? new MapView(mapPanel, data, nodes) : null;
   if (map) sidePanel.prepend(h('div', { class: 'graph-tools' }, h('label', {}, follow, ' map follows the ego (wheel zooms)')));
   else {
     sidePanel.remove();
     main.classList.add('graph-only');
   }
-  const charts = ticks.some((t) => t.ego) ? new Charts(chartPanel, ticks, (i) => select(i)) : null;
+  let charts = ticks.some((t) => t.ego) ? new Charts(chartPanel, ticks, (i) => select(i)) : null;
   follow.addEventListener('change', () => map && map.setFollow(follow.checked));
   searchBox.addEventListener('input', () => {
     const n = graph.setSearch(searchBox.value);
@@ -169,7 +169,41 @@ function start() {
     }
   });
 
-  select(0);
+  // A live page (`arbiter drive --live`): new ticks arrive as Server-Sent Events; the timeline
+  // and the charts are redrawn over all ticks (at most every 200 ms) and the newest is selected.
+  let liveUpdates = 0;
+  function redraw() {
+    scrub.textContent = '';
+    timeline = new Timeline(scrub, ticks, nodes, (i) => select(i));
+    if (charts) {
+      chartPanel.textContent = '';
+      charts = new Charts(chartPanel, ticks, (i) => select(i));
+    }
+    select(ticks.length - 1);
+  }
+  if (data.live) {
+    document.body.dataset.live = 'streaming';
+    const source = new EventSource(`events?from=${ticks.length}`);
+    let pending = false;
+    source.onmessage = (event) => {
+      ticks.push(JSON.parse(event.data));
+      liveUpdates += 1;
+      if (!pending) {
+        pending = true;
+        setTimeout(() => {
+          pending = false;
+          redraw();
+        }, 200);
+      }
+    };
+    source.addEventListener('end', () => {
+      source.close();
+      redraw();
+      document.body.dataset.live = 'ended';
+    });
+  }
+
+  select(data.live ? ticks.length - 1 : 0);
   window.arbiterView = {
     select,
     get index() { return index; },
@@ -177,6 +211,7 @@ function start() {
     ticks,
     recordText,
     charts: () => (charts ? charts.drawn() : {}),
+    get liveUpdates() { return liveUpdates; },
     renderMs: performance.now() - started,
   };
   document.body.dataset.ready = '1';

@@ -6,7 +6,8 @@
 // experiment graph) and emergency/ (the simulator through evade-pedestrian). The expected values come
 // from the trace files themselves, never from the page. Exit 0 passed, 1 failed, 77 skipped
 // (no chromium).
-import { existsSync, mkdirSync, readFileSync } from 'node:fs';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import os from 'node:os';
 import { spawn } from 'node:child_process';
 import path from 'node:path';
 import assert from 'node:assert/strict';
@@ -57,7 +58,7 @@ const browser = await puppeteer.launch({
   args: ['--no-sandbox', '--disable-dev-shm-usage', '--log-level=3', '--disable-gpu'],
 });
 
-async function open(url, viewport = { width: 1600, height: 1000 }) {
+async function open(url, viewport = { width: 1600, height: 1000 }, allowed = (u) => u === url) {
   const page = await browser.newPage();
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
@@ -65,7 +66,7 @@ async function open(url, viewport = { width: 1600, height: 1000 }) {
   // Self-contained: nothing but the page itself may be fetched.
   await page.setRequestInterception(true);
   page.on('request', (r) => {
-    if (r.url() === url || r.url().startsWith('data:')) r.continue();
+    if (allowed(r.url()) || r.url().startsWith('data:')) r.continue();
     else {
       errors.push(`network request: ${r.url()}`);
       r.abort();
@@ -448,6 +449,56 @@ if (arbiter) {
       await page.close();
     } finally {
       child.kill();
+    }
+  });
+}
+
+if (arbiter) {
+  await check('arbiter drive --live streams a running drive to the page, which follows the newest tick', async () => {
+    const port = 20000 + Math.floor(Math.random() * 20000);
+    const out = mkdtempSync(path.join(os.tmpdir(), 'arbiter-live-'));
+    const child = spawn(arbiter, ['drive', '--graph', 'experiment', '--time-limit', '40', '--live', String(port), '--out', out],
+      { stdio: ['ignore', 'pipe', 'inherit'] });
+    let stdout = '';
+    try {
+      await new Promise((resolve, reject) => {
+        child.stdout.on('data', (d) => {
+          stdout += d.toString();
+          if (stdout.includes('live: http://127.0.0.1:')) resolve();
+        });
+        child.on('exit', (code) => reject(new Error(`arbiter exited with ${code}: ${stdout}`)));
+      });
+      const base = `http://127.0.0.1:${port}/`;
+      const { page, errors } = await open(base, undefined, (u) => u === base || u.startsWith(`${base}events?from=`));
+      const first = await page.evaluate(() => window.arbiterView.ticks.length);
+      // While the drive runs, the selection moves on with the newest tick.
+      await page.waitForFunction(() => window.arbiterView.liveUpdates > 0, { timeout: 60000 });
+      const seen = [];
+      for (let k = 0; k < 3 && (await page.$eval('body', (b) => b.dataset.live)) === 'streaming'; k += 1) {
+        seen.push(await page.evaluate(() => window.arbiterView.index));
+        await new Promise((r) => setTimeout(r, 400));
+      }
+      await page.waitForSelector('body[data-live="ended"]', { timeout: 120000 });
+      // The page closes its EventSource on "end", which the browser reports as an aborted request;
+      // a stream that really failed would bring no "end" (checked above) and fewer ticks (below).
+      assert.deepEqual(errors.filter((e) => !e.startsWith(`request failed: ${base}events?from=`)), []);
+      assert.ok(seen.length >= 2 && seen.every((v, k) => k === 0 || v > seen[k - 1]), `the selection follows the stream: ${seen}`);
+      // At the end the page holds exactly the drive's trace, the newest tick selected.
+      const trace = readLines(path.join(out, 'trace.jsonl'));
+      const shown = await page.evaluate(() => ({ ticks: window.arbiterView.ticks, index: window.arbiterView.index }));
+      assert.ok(first < trace.ticks.length, `the page opened on ${first} of ${trace.ticks.length} ticks`);
+      assert.equal(shown.ticks.length, trace.ticks.length);
+      // (Compared as JSON: puppeteer hands -0 over as 0.)
+      const asJson = (v) => JSON.parse(JSON.stringify(v));
+      shown.ticks.forEach((t, k) => assert.deepEqual(asJson(t), asJson(trace.ticks[k]), `tick ${k}: the page's is the trace line`));
+      assert.equal(shown.index, trace.ticks.length - 1);
+      const last = trace.ticks[trace.ticks.length - 1];
+      assert.match(await page.$eval('#tick-label', (e) => e.textContent), new RegExp(`^tick ${last.tick} `));
+      assert.equal(await page.$$eval('#timeline-bands .band', (b) => b.length) > 0, true);
+      await page.close();
+    } finally {
+      child.kill();
+      rmSync(out, { recursive: true, force: true });
     }
   });
 }
