@@ -457,7 +457,7 @@ if (arbiter) {
   await check('arbiter drive --live streams a running drive to the page, which follows the newest tick', async () => {
     const port = 20000 + Math.floor(Math.random() * 20000);
     const out = mkdtempSync(path.join(os.tmpdir(), 'arbiter-live-'));
-    const child = spawn(arbiter, ['drive', '--graph', 'experiment', '--time-limit', '40', '--live', String(port), '--out', out],
+    const child = spawn(arbiter, ['drive', '--graph', 'experiment', '--time-limit', '50', '--live', String(port), '--out', out],
       { stdio: ['ignore', 'pipe', 'inherit'] });
     let stdout = '';
     try {
@@ -476,7 +476,7 @@ if (arbiter) {
       const seen = [];
       for (let k = 0; k < 3 && (await page.$eval('body', (b) => b.dataset.live)) === 'streaming'; k += 1) {
         seen.push(await page.evaluate(() => window.arbiterView.index));
-        await new Promise((r) => setTimeout(r, 400));
+        await new Promise((r) => setTimeout(r, 250));
       }
       await page.waitForSelector('body[data-live="ended"]', { timeout: 120000 });
       // The page closes its EventSource on "end", which the browser reports as an aborted request;
