@@ -201,8 +201,13 @@ nlohmann::ordered_json info(const geo::LoadedMap& loaded) {
   j["areas"] = {{"total", s.areas}, {"by_subtype", counts(s.areasBySubtype)}};
   j["regulatory_elements"] = {{"total", s.regulatoryElements},
                               {"by_kind", counts(s.regulatoryElementsByKind)}};
+  j["intersections"] = s.intersections;
+  j["stop_lines"] = s.stopLines;
+  j["two_way_lanelets"] = s.twoWayLanelets;
+  j["degenerate_lanelets"] = s.degenerateLanelets;
   if (s.dynamicObstacles) {
     j["obstacles"] = {{"dynamic", *s.dynamicObstacles}, {"static", *s.staticObstacles}};
+    j["set_based_states"] = *s.setBasedStates;
     j["planning_problems"] = *s.planningProblems;
     j["time_step"] = *s.timeStep;
   }
@@ -246,6 +251,7 @@ nlohmann::ordered_json laneletRulesJson(const geo::LaneletRules& r) {
       nlohmann::ordered_json x{{"s", round2(s.s)}, {"reason", geo::toString(s.reason)}, {"source", s.source}};
       if (s.trafficLight) x["traffic_light"] = *s.trafficLight;
       if (s.atLaneletEnd) x["at_lanelet_end"] = true;
+      if (s.atLaneletStart) x["at_lanelet_start"] = true;
       if (s.fallback) x["fallback"] = true;
       stops.push_back(x);
     }
@@ -399,17 +405,8 @@ int runMap(arbiter::tools::Args args) {
     return kExitBadInput;
   }
   const geo::LaneletMap& map = loaded->map();
-  std::size_t leftOut = 0;
-  if (o.lenient) {
-    // What could not be used is named, never dropped silently.
-    for (const auto& issue : loaded->issues) leftOut += issue.severity == geo::LoadIssue::Severity::Error ? 1 : 0;
-    loaded->issues = geo::asLeftOutWarnings(std::move(loaded->issues));
-  }
-  if (!loaded->issues.empty()) {
-    std::cerr << "arbiter map: " << o.file << ": " << loaded->issues.size() << " warning(s)"
-              << (leftOut > 0 ? ", " + std::to_string(leftOut) + " element(s) left out" : "") << '\n';
-    geo::writeIssues(std::cerr, loaded->issues, 20);
-  }
+  // What could not be used is named, never dropped silently.
+  const std::size_t leftOut = geo::reportLoadIssues(std::cerr, "arbiter map", o.file, loaded->issues);
 
   if (o.command == "info") {
     nlohmann::ordered_json j = info(*loaded);
@@ -437,14 +434,26 @@ int runMap(arbiter::tools::Args args) {
       text << p.x << ',' << p.y;
       return text.str();
     };
+    // A point on a degenerate lanelet: say so, since its warning is why nothing routes there.
+    auto degenerateAt = [&](geo::Point2 p) {
+      std::string text;
+      for (const geo::Id id : locator.containing(p)) {
+        const geo::Lanelet* l = map.lanelet(id);
+        if (l != nullptr && l->degenerate && l->vehicleAccess) {
+          text += (text.empty() ? " (it lies on lanelet " : ", ") + std::to_string(id);
+        }
+      }
+      return text.empty() ? text : text + ", left out of routing: its bounds could not be cleaned)";
+    };
     if (!q.startFound) {
       std::cerr << "arbiter map: " << o.file << ": start " << where(*o.from)
-                << (o.yaw ? " (with that heading)" : "") << " is not on a lanelet cars may drive\n";
+                << (o.yaw ? " (with that heading)" : "") << " is not on a lanelet cars may drive"
+                << degenerateAt(*o.from) << '\n';
       return kExitBadInput;
     }
     if (!q.goalFound) {
-      std::cerr << "arbiter map: " << o.file << ": goal " << where(*o.to)
-                << " is not on a lanelet cars may drive\n";
+      std::cerr << "arbiter map: " << o.file << ": goal " << where(*o.to) << " is not on a lanelet cars may drive"
+                << degenerateAt(*o.to) << '\n';
       return kExitBadInput;
     }
     if (!q.route) {

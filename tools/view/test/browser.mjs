@@ -2,9 +2,9 @@
 // browser). Run by ctest (test/view) after `arbiter view` wrote the pages:
 //   node browser.mjs PAGES_DIR SCREENSHOT_DIR [ARBITER]
 // PAGES_DIR holds drive/ (a short drive of the experiment graph on the embedded town),
-// batch/ (two runs and index.html), large/ (a 2,002-node graph), real/ (`arbiter drive` of the
-// experiment graph) and emergency/ (the simulator through evade-pedestrian). The expected values come
-// from the trace files themselves, never from the page. Exit 0 passed, 1 failed, 77 skipped
+// batch/ (two runs and index.html), large/ (a 2,002-node graph), real/ and emergency/ (`arbiter
+// drive` of the scenarios cut-in and unavoidable). The expected values come from the trace
+// files themselves, never from the page. Exit 0 passed, 1 failed, 77 skipped
 // (no chromium).
 import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import os from 'node:os';
@@ -234,9 +234,9 @@ await check('a screenshot of the drive page matches its structure (counts and po
   await page.close();
 });
 
-// Real drives: real/ is `arbiter drive --graph experiment` (the CLI, in the test setup),
-// emergency/ the full graph's closed loop through evade-pedestrian (view_fixtures). Every
-// expectation is computed here from the trace file.
+// Real drives (`arbiter drive`, run by the test setup): real/ is the scenario cut-in (SafeStop
+// while a car cuts in), emergency/ the scenario unavoidable (the emergency options by expected
+// damage). Every expectation is computed here from the trace file.
 
 /** The tick lines of a drive trace (header first), as written. */
 function readLines(file) {
@@ -275,7 +275,7 @@ async function jumpChain(page, id) {
 const pointsOf = (text) => text.trim().split(/\s+/).map((p) => p.split(',').map(Number));
 const near = (a, b, tol, what) => assert.ok(Math.abs(a - b) <= tol, `${what}: ${a} vs ${b}`);
 
-async function checkRealDrive(dir, { wantDamage }) {
+async function checkRealDrive(dir, { wantDamage, wantFallback, wantPredictions }) {
   const trace = readLines(path.join(pagesDir, dir, 'trace.jsonl'));
   const { ticks, header } = trace;
   const names = header.nodes;
@@ -286,7 +286,7 @@ async function checkRealDrive(dir, { wantDamage }) {
     const { page, errors } = await open(url);
     assert.deepEqual(errors, []);
     assert.equal(await page.evaluate(() => window.arbiterView.ticks.length), ticks.length);
-    assert.ok(ticks.length >= 100, `a real drive of ${ticks.length} ticks`);
+    assert.ok(ticks.length >= 50, `a real drive of ${ticks.length} ticks`);
     let corridors = 0;
     let trajectories = 0;
     let predictions = 0;
@@ -331,7 +331,7 @@ async function checkRealDrive(dir, { wantDamage }) {
       assert.equal(shown.prediction.length, futures, `tick ${i}: one dashed line per object with a future`);
     }
     assert.ok(corridors > 0 && trajectories > 0, `corridors (${corridors}) and trajectories (${trajectories}) were checked`);
-    assert.ok(predictions > 0, 'predictions were checked');
+    if (wantPredictions) assert.ok(predictions > 0, 'predictions were checked');
     await page.close();
   });
 
@@ -366,15 +366,17 @@ async function checkRealDrive(dir, { wantDamage }) {
     const safeStop = names.indexOf('SafeStop');
     const changes = where(ticks.length, (i) => leaf(i) !== leaf(i - 1));
     const fallbacks = where(ticks.length, (i) => leaf(i) === safeStop && leaf(i - 1) !== safeStop);
-    assert.ok(changes.length > 0 && fallbacks.length > 0, `the drive changes behavior (${changes.length}) and falls back to SafeStop (${fallbacks.length})`);
+    assert.ok(changes.length > 0, 'the drive changes behavior');
+    assert.equal(fallbacks.length > 0, wantFallback, `falls back to SafeStop at ${fallbacks}`);
     assert.deepEqual(await jumpChain(page, '#jump-change'), changes);
     assert.deepEqual(await jumpChain(page, '#jump-fallback'), fallbacks);
     await page.close();
   });
 }
 
-await checkRealDrive('real', { wantDamage: false });
-await checkRealDrive('emergency', { wantDamage: true });
+await checkRealDrive('real', { wantDamage: false, wantFallback: true, wantPredictions: true });
+// (unavoidable's obstacles stand: no futures to draw.)
+await checkRealDrive('emergency', { wantDamage: true, wantFallback: false, wantPredictions: false });
 
 const largePage = `file://${path.resolve(pagesDir, 'large/view.html')}`;
 const large = readTicks(path.join(pagesDir, 'large/trace.jsonl'));
