@@ -1,7 +1,8 @@
 # The viewer (tools/view, tools/src/view_command.cpp; docs/viewer.md).
 #  - view_fixtures writes a short drive of the real experiment graph on the embedded town, a
 #    two-run batch and a 2,002-node abstract graph's trace (fixture view_traces);
-#  - view.pages runs `arbiter view` on them (fixture view_pages);
+#  - view.pages runs `arbiter view` on them, view.real_drive runs two real `arbiter drive`
+#    scenarios and views them (fixtures view_pages, view_real);
 #  - cli.view_* check bad input (exit 2, the file, the line and what is wrong);
 #  - view.unit (node --test) and view.lint (eslint) check the page's sources;
 #  - view.browser loads the pages in Debian's chromium (puppeteer-core): skipped with a message
@@ -27,6 +28,8 @@ arbiter_cli_test(view_help EXIT 0 OUTPUT "usage: arbiter view DIR" ARGS view --h
 arbiter_cli_test(view_missing EXIT 2 ERROR "no-such-dir: does not exist" ARGS view ${data}/no-such-dir)
 arbiter_cli_test(view_bad_option EXIT 2 ERROR "unknown option --bogus" ARGS view --bogus ${data})
 arbiter_cli_test(view_bad_port EXIT 2 ERROR "--serve: \"http\" is not a port" ARGS view ${data}/kernel-trace.jsonl --serve http)
+arbiter_cli_test(drive_live_bad_port EXIT 2 ERROR "--live needs a port \\(1-65535\\), not '0'" ARGS drive --live 0)
+arbiter_cli_test(drive_live_not_a_port EXIT 2 ERROR "--live needs a non-negative integer, not 'http'" ARGS drive --live http)
 arbiter_cli_test(view_empty_dir EXIT 2 ERROR "empty-dir: no trace.jsonl in it or in its subfolders" ARGS view ${data}/empty-dir)
 
 if(NOT ARBITER_NODE)
@@ -59,6 +62,18 @@ add_test(NAME view.pages COMMAND sh -c
    grep -q 'id=\"arbiter-view-data\"' '${pages}/drive/view.html'; \
    ! grep -q 'src=\"http' '${pages}/drive/view.html'")
 set_tests_properties(view.pages PROPERTIES FIXTURES_REQUIRED view_traces FIXTURES_SETUP view_pages)
+# Real `arbiter drive` runs and their pages: the scenario cut-in (the full graph on the highway:
+# FollowHighwayLane, SafeStop while the car cuts in, FollowHighwayLane again) into real/, and
+# unavoidable (EmergencyStop against EvadeObject by expected damage, then the collision) into
+# emergency/. A drive's own verdict (unavoidable ends with exit 1) is the drive tests' business;
+# here each must run and write a trace that `arbiter view` reads.
+add_test(NAME view.real_drive COMMAND sh -c
+  "set -e; rm -rf '${pages}/real' '${pages}/emergency'; \
+   status=0; $<TARGET_FILE:arbiter> drive --scenario cut-in --out '${pages}/real' || status=$?; [ $status -le 1 ]; \
+   status=0; $<TARGET_FILE:arbiter> drive --scenario unavoidable --out '${pages}/emergency' || status=$?; [ $status -le 1 ]; \
+   $<TARGET_FILE:arbiter> view '${pages}/real' | grep -q 'real/view.html'; \
+   $<TARGET_FILE:arbiter> view '${pages}/emergency' | grep -q 'emergency/view.html'")
+set_tests_properties(view.real_drive PROPERTIES FIXTURES_REQUIRED view_pages FIXTURES_SETUP view_real)
 
 add_test(NAME view.unit COMMAND ${ARBITER_NODE} --test ${view_dir}/test/unit/)
 add_test(NAME view.lint COMMAND ${view_dir}/node_modules/.bin/eslint --max-warnings 0 src test build.mjs eslint.config.mjs
@@ -66,5 +81,5 @@ add_test(NAME view.lint COMMAND ${view_dir}/node_modules/.bin/eslint --max-warni
 
 # The browser tests: exit 77 (skipped) with a message when chromium is missing.
 add_test(NAME view.browser COMMAND ${ARBITER_NODE} ${view_dir}/test/browser.mjs ${pages} ${CMAKE_CURRENT_BINARY_DIR}/screenshots $<TARGET_FILE:arbiter>)
-set_tests_properties(view.browser PROPERTIES FIXTURES_REQUIRED view_pages SKIP_RETURN_CODE 77 TIMEOUT 300
+set_tests_properties(view.browser PROPERTIES FIXTURES_REQUIRED "view_pages;view_real" SKIP_RETURN_CODE 77 TIMEOUT 300
   RUN_SERIAL TRUE)
