@@ -52,9 +52,9 @@ if(TARGET arbiter_verification)
   # The safety report: every layer, a claims table, the counterexamples replayed by the kernel.
   set(report ${CMAKE_CURRENT_BINARY_DIR}/report-out)
   arbiter_cli_test(report_paper_experiment EXIT 0
-    OUTPUT "I3  holds  commitment respected.*every claim holds; report: [^\n]*paper-experiment.report.md"
+    OUTPUT "I3  holds  commitment respected.*I6  tested \\(not proven\\)  lifecycle.*I1, I2, I3, I4, I5 hold; I6 is tested, not proven[^\n]*; report: [^\n]*paper-experiment.report.md"
     FILE ${report}/paper-experiment.report.md
-    CONTENT "\\*\\*I5\\*\\* scheme order \\| I5 holds[^|]*\\| holds \\([0-9]+ propert.*Every claim holds.*\\| SafeStop \\| alwaysInvocable, trusted, noThrow \\|"
+    CONTENT "\\*\\*I5\\*\\* scheme order \\| I5 holds[^|]*\\| holds \\([0-9]+ propert.*\\*\\*I6\\*\\* lifecycle — \\*tested, not proven\\*.*I1, I2, I3, I4, I5 hold; I6 is tested, not proven.*\\| SafeStop \\| alwaysInvocable, trusted, noThrow \\|"
     ARGS report --runs 20 --out ${report} ${graphs}/paper-experiment.json)
   arbiter_cli_test(report_broken EXIT 1 OUTPUT "I2  FAILS  the fallback.*NOT every claim holds"
     FILE ${report}/broken-safestop-drawn.report.md
@@ -86,7 +86,7 @@ if(TARGET arbiter_verification)
   set_tests_properties(cli.replay_files_move_with_their_graph PROPERTIES
     PASS_REGULAR_EXPRESSION "the kernel shows the violation of I1.*replay-exit-1")
   arbiter_cli_test(report_json EXIT 0
-    OUTPUT "^{\n  \"graph\": \"[^\n]*paper-experiment.json\",.*\"claims\": .*\"id\": \"I3\",\n *\"title\": \"commitment respected\",\n *\"holds\": true.*\"every_claim_holds\": true.*\"report\": \"[^\n]*paper-experiment.report.md\""
+    OUTPUT "^{\n  \"graph\": \"[^\n]*paper-experiment.json\",.*\"claims\": .*\"id\": \"I3\",\n *\"title\": \"commitment respected\",\n *\"holds\": true,\n *\"status\": \"holds\".*\"id\": \"I6\",\n *\"title\": \"lifecycle\",\n *\"holds\": false,\n *\"status\": \"tested, not proven\".*\"every_claim_holds\": false,\n *\"no_claim_fails\": true,\n *\"tested_not_proven\": \\[\n *\"I6\"\n *\\].*\"report\": \"[^\n]*paper-experiment.report.md\""
     ARGS report --json --no-spin --runs 10 --out ${CMAKE_CURRENT_BINARY_DIR}/report-json ${graphs}/paper-experiment.json)
   arbiter_cli_test(report_help_explains_the_spin_modes EXIT 0
     OUTPUT "--compositional  SPIN checks one model per arbitrator.*--monolithic     SPIN checks one model of the whole graph"

@@ -60,7 +60,8 @@ constexpr const char* kUsage =
     "  --json           print the claims, counterexamples and lint findings as JSON\n"
     "  --drive DIR      add the closed-loop evidence of an `arbiter drive` output folder\n"
     "                   (its summary.json and trace.jsonl; repeatable)\n"
-    "exit codes: 0 every claim holds, 1 a claim fails or lint found an error, 2 bad input\n";
+    "exit codes: 0 every claim an engine can prove holds (I6 is tested, not proven), 1 a claim fails\n"
+    "or is not established, or lint found an error, 2 bad input\n";
 
 /// The evidence layers of docs/safety-argument.md, per claim: what the report looks up.
 struct Claim {
@@ -406,22 +407,34 @@ int runReport(tools::Args args) {
 
   md << "## Claims\n\n| claim | SMT proof (every state satisfying Inv, every input) | SPIN (every run) | "
         "properties on this graph (random condition traces) | unit tests of the rules |\n|---|---|---|---|---|\n";
+  // A claim "holds" only where the SMT proof established every row of it (every state satisfying
+  // Inv, every input); SPIN and the properties can refute a claim but, as run here, not establish
+  // it alone (SPIN leaves I2's "not shadowed" unchecked; the properties sample). A claim no engine
+  // checks exhaustively (I6) is "tested, not proven" when nothing refuted it.
+  std::vector<std::string> established, testedOnly, notEstablished;
+  bool anyFailed = false;
   for (const auto& c : claims()) {
     std::string smtText;
-    bool claimHolds = true;
+    bool claimHolds = true;         // nothing refuted it
+    bool smtEstablished = !c.smtRows.empty();
     for (const auto& id : c.smtRows) {
       const auto it = smtRow.find(id);
-      if (it == smtRow.end()) continue;
+      if (it == smtRow.end()) {
+        smtEstablished = false;
+        smtText += (smtText.empty() ? "" : "; ") + id + " **not run**";
+        continue;
+      }
       const auto& r = *it->second;
       const bool ok = r.verdict == ver::CheckResult::Verdict::Holds;
-      claimHolds = claimHolds && ok;
+      smtEstablished = smtEstablished && ok;
+      if (r.verdict == ver::CheckResult::Verdict::Violated) claimHolds = false;
       smtText += (smtText.empty() ? "" : "; ") + id + " " + (ok ? "holds" : "**" + std::string(ver::toString(r.verdict)) + "**") +
                  " (" + seconds(r.seconds) + ")";
     }
     if (c.smtRows.empty()) smtText = "not a one-tick property";
     std::string spinText = c.spinInvariant.empty() ? "the model has no notifications" : "not run (--no-spin)";
     if (!c.spinInvariant.empty() && spin && !spinSummary.ran) spinText = "could not run: " + spinSummary.error;
-    const bool smtHolds = claimHolds && !c.smtRows.empty();
+    const bool smtHolds = smtEstablished;
     for (const auto& id : c.spinInvariant) {
       const auto it = spinSummary.byClaim.find(id);
       if (it == spinSummary.byClaim.end()) continue;
@@ -445,20 +458,57 @@ int runReport(tools::Args args) {
       if (o.verdict == prop::PropertyOutcome::Verdict::Failed) claimHolds = false;
       propertyText += (propertyText.empty() ? "" : "; ") + ("`" + name + "` ") + verdict;
     }
-    allHold = allHold && claimHolds;
-    console << "  " << std::left << std::setw(4) << c.id << (claimHolds ? "holds  " : "FAILS  ") << c.title << '\n';
+    const char* status = !claimHolds            ? "fails"
+                         : smtEstablished         ? "holds"
+                         : c.smtRows.empty()      ? "tested, not proven"
+                                                  : "not established";
+    if (!claimHolds) anyFailed = true;
+    else if (smtEstablished) established.push_back(c.id);
+    else if (c.smtRows.empty()) testedOnly.push_back(c.id);
+    else notEstablished.push_back(c.id);
+    console << "  " << std::left << std::setw(4) << c.id
+            << (!claimHolds ? "FAILS  " : smtEstablished ? "holds  " : c.smtRows.empty() ? "tested (not proven)  " : "NOT ESTABLISHED  ")
+            << c.title << '\n';
     claimsJson.push_back({{"id", c.id},
                           {"title", c.title},
-                          {"holds", claimHolds},
+                          {"holds", claimHolds && smtEstablished},
+                          {"status", status},
                           {"smt", smtText},
                           {"spin", spinText},
                           {"properties", propertyText},
                           {"unit_tests", std::string(c.unitTests) + " (rules " + c.rules + ")"}});
-    md << "| **" << c.id << "** " << c.title << (claimHolds ? "" : " — **fails**") << " | " << smtText << " | "
+    md << "| **" << c.id << "** " << c.title
+       << (!claimHolds ? " — **fails**" : smtEstablished ? "" : c.smtRows.empty() ? " — *tested, not proven*" : " — **not established**")
+       << " | " << smtText << " | "
        << spinText << " | " << propertyText << " | " << c.unitTests << " (rules " << c.rules << ") |\n";
   }
-  md << "\n" << (allHold ? "**Every claim holds** for this graph under the assumptions below."
-                         : "**Not every claim holds**: see the counterexamples below.")
+  // Exit 0 when nothing failed and every claim an engine can establish was established; a claim
+  // only tested (I6) is named as such and does not fail the report, as in `arbiter verify`.
+  bool driveFailed = false;  // a drive of this graph with a run-time failure (section below)
+  for (const auto& d : drives) {
+    driveFailed = driveFailed ||
+                  (d.sameStructure && (d.withoutDecision > 0 || d.invariantViolations > 0 || d.contractBreaches > 0));
+  }
+  allHold = allHold && !anyFailed && notEstablished.empty() && !driveFailed;
+  const auto joined = [](const std::vector<std::string>& ids) {
+    std::string t;
+    for (std::size_t k = 0; k < ids.size(); ++k) t += (k ? ", " : "") + ids[k];
+    return t;
+  };
+  std::string verdictLine;
+  if (!allHold) {
+    verdictLine = "NOT every claim holds";
+    if (!notEstablished.empty()) verdictLine += " (not established: " + joined(notEstablished) + ")";
+    if (driveFailed) verdictLine += " (a drive of this graph failed a run-time check)";
+  } else {
+    verdictLine = (established.size() == 1 ? joined(established) + " holds" : joined(established) + " hold");
+    if (!testedOnly.empty()) {
+      verdictLine += "; " + joined(testedOnly) + (testedOnly.size() == 1 ? " is" : " are") +
+                     " tested, not proven (no engine checks it for every state and input)";
+    }
+  }
+  md << "\n" << (allHold ? "**" + verdictLine + "** for this graph under the assumptions below."
+                         : "**" + verdictLine + "**: see the counterexamples below.")
      << "\n\n";
 
   if (!drives.empty()) {
@@ -479,11 +529,6 @@ int runReport(tools::Args args) {
     md << "\nA drive whose graph has other nodes than this file is evidence about that graph, not this one.\n"
        << "A tick without a decision, an invariant violation or a contract breach in a drive of this graph\n"
        << "fails the report (exit 1).\n\n";
-    for (const auto& d : drives) {
-      if (d.sameStructure && (d.withoutDecision > 0 || d.invariantViolations > 0 || d.contractBreaches > 0)) {
-        allHold = false;
-      }
-    }
     nlohmann::ordered_json drivesJson = nlohmann::ordered_json::array();
     for (const auto& d : drives) {
       drivesJson.push_back({{"dir", d.dir}, {"graph", d.graph}, {"same_structure", d.sameStructure}, {"ticks", d.ticks},
@@ -517,7 +562,9 @@ int runReport(tools::Args args) {
   std::ofstream(reportFile) << md.str();
   if (json) {
     doc["claims"] = claimsJson;
-    doc["every_claim_holds"] = allHold;
+    doc["every_claim_holds"] = allHold && testedOnly.empty();
+    doc["no_claim_fails"] = allHold;
+    doc["tested_not_proven"] = testedOnly;
     doc["counterexamples"] = counterexamples;
     nlohmann::ordered_json lintJson = nlohmann::ordered_json::array();
     for (const auto& f : findings) {
@@ -528,7 +575,7 @@ int runReport(tools::Args args) {
     doc["picture"] = svg ? (out / (stem + ".svg")).string() : std::string();
     std::cout << doc.dump(2) << '\n';
   }
-  console << (allHold ? "every claim holds" : "NOT every claim holds") << "; report: " << reportFile.string()
+  console << verdictLine << "; report: " << reportFile.string()
             << (svg ? " (with " + (out / (stem + ".svg")).string() + ")" : " (no picture: Graphviz 'dot' is missing)")
             << '\n';
   return allHold ? tools::kExitOk : tools::kExitCheckFailed;
