@@ -14,32 +14,6 @@ namespace arbiter::behaviors {
 
 namespace detail {
 
-namespace {
-
-bool boxesOverlap(const geometry::OrientedBox& a, const geometry::OrientedBox& b) {
-  // Separating axis test on the four edge normals.
-  const auto ca = a.corners();
-  const auto cb = b.corners();
-  for (const auto* box : {&a, &b}) {
-    for (const double angle : {box->yaw, box->yaw + 0.5 * 3.14159265358979323846}) {
-      const Point2 axis{std::cos(angle), std::sin(angle)};
-      double minA = 1e300, maxA = -1e300, minB = 1e300, maxB = -1e300;
-      for (const auto& c : ca) {
-        minA = std::min(minA, geometry::dot(c, axis));
-        maxA = std::max(maxA, geometry::dot(c, axis));
-      }
-      for (const auto& c : cb) {
-        minB = std::min(minB, geometry::dot(c, axis));
-        maxB = std::max(maxB, geometry::dot(c, axis));
-      }
-      if (maxA < minB || maxB < minA) return false;
-    }
-  }
-  return true;
-}
-
-}  // namespace
-
 bool parkingPoseFree(const Environment& env, double x, double y, double yaw, const ParkingParameters& params) {
   constexpr double kMargin = 0.2;
   const geometry::OrientedBox box{{x, y}, yaw, env.vehicle.length() + 2 * kMargin, env.vehicle.width() + 2 * kMargin};
@@ -85,7 +59,7 @@ bool parkingPoseFree(const Environment& env, double x, double y, double yaw, con
   }
   for (const auto& o : env.objects) {
     if (std::abs(o.speed) > params.movingSpeed && o.type != ObjectType::Static) continue;  // dynamic: not planned around
-    if (boxesOverlap(box, o.footprint())) return false;
+    if (box.overlaps(o.footprint())) return false;
   }
   return true;
 }

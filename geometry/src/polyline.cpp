@@ -18,6 +18,24 @@ std::array<Point2, 4> OrientedBox::corners() const {
           centre + forward - leftward};
 }
 
+bool OrientedBox::overlaps(const OrientedBox& other) const {
+  if (distance(centre, other.centre) > circumradius() + other.circumradius()) return false;
+  const auto ca = corners();
+  const auto cb = other.corners();
+  for (const double angle : {yaw, yaw + 0.5 * std::numbers::pi, other.yaw, other.yaw + 0.5 * std::numbers::pi}) {
+    const Point2 axis{std::cos(angle), std::sin(angle)};
+    double minA = dot(ca[0], axis), maxA = minA, minB = dot(cb[0], axis), maxB = minB;
+    for (std::size_t k = 1; k < 4; ++k) {
+      minA = std::min(minA, dot(ca[k], axis));
+      maxA = std::max(maxA, dot(ca[k], axis));
+      minB = std::min(minB, dot(cb[k], axis));
+      maxB = std::max(maxB, dot(cb[k], axis));
+    }
+    if (maxA < minB || maxB < minA) return false;
+  }
+  return true;
+}
+
 BoundingBox OrientedBox::bounds() const {
   BoundingBox box;
   for (const Point2& c : corners()) box.extend(c);

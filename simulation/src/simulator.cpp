@@ -17,26 +17,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-bool overlap(const geometry::OrientedBox& a, const geometry::OrientedBox& b) {
-  if (geometry::distance(a.centre, b.centre) > a.circumradius() + b.circumradius()) return false;
-  const auto ca = a.corners();
-  const auto cb = b.corners();
-  for (const double angle : {a.yaw, a.yaw + 1.5707963267948966, b.yaw, b.yaw + 1.5707963267948966}) {
-    const Point2 axis{std::cos(angle), std::sin(angle)};
-    double minA = kInf, maxA = -kInf, minB = kInf, maxB = -kInf;
-    for (const auto& c : ca) {
-      minA = std::min(minA, geometry::dot(c, axis));
-      maxA = std::max(maxA, geometry::dot(c, axis));
-    }
-    for (const auto& c : cb) {
-      minB = std::min(minB, geometry::dot(c, axis));
-      maxB = std::max(maxB, geometry::dot(c, axis));
-    }
-    if (maxA < minB || maxB < minA) return false;
-  }
-  return true;
-}
-
 bool segmentsCross(Point2 a, Point2 b, Point2 c, Point2 d) {
   const double d1 = geometry::cross(b - a, c - a), d2 = geometry::cross(b - a, d - a);
   const double d3 = geometry::cross(d - c, a - c), d4 = geometry::cross(d - c, b - c);
@@ -348,7 +328,7 @@ struct Simulation::Impl {
       const auto body1 = vehicle.footprint();
       std::set<Id> now;
       for (const auto& o : traffic->objects()) {
-        if (!overlap(body1, {o.pose.position, o.pose.yaw, o.length, o.width})) continue;
+        if (!body1.overlaps({o.pose.position, o.pose.yaw, o.length, o.width})) continue;
         now.insert(o.id);
         if (!touching.count(o.id)) {
           ++sum.collisions;

@@ -166,3 +166,27 @@ TEST(geometry_Collision, RealScenarioPredictions) {
 
 }  // namespace
 }  // namespace arbiter::geometry
+
+namespace arbiter::geometry {
+namespace {
+
+// The 2-D box test the simulator's collision count and the parking free-space check share.
+TEST(geometry_OrientedBox, OverlapsAsTheSeparatingAxesSay) {
+  const OrientedBox car{{0.0, 0.0}, 0.0, 4.8, 1.9};
+  EXPECT_TRUE(car.overlaps(car));
+  EXPECT_TRUE(car.overlaps({{4.0, 0.0}, 0.0, 4.8, 1.9}));      // bumpers 0.8 m into each other
+  EXPECT_FALSE(car.overlaps({{4.9, 0.0}, 0.0, 4.8, 1.9}));     // 0.1 m apart
+  EXPECT_TRUE(car.overlaps({{4.8, 0.0}, 0.0, 4.8, 1.9}));      // touching
+  EXPECT_FALSE(car.overlaps({{0.0, 2.0}, 0.0, 4.8, 1.9}));     // side by side, 0.1 m gap
+  // Rotated 45 degrees above the car: its lowest corner dips 5 cm into the car's side, or stays
+  // 5 cm above it.
+  const double reach = 0.5 * std::hypot(4.8, 1.9) * std::cos(std::atan2(1.9, 4.8) - 0.25 * std::numbers::pi);
+  EXPECT_TRUE(car.overlaps({{0.0, 0.95 + reach - 0.05}, 0.25 * std::numbers::pi, 4.8, 1.9}));
+  EXPECT_FALSE(car.overlaps({{0.0, 0.95 + reach + 0.05}, 0.25 * std::numbers::pi, 4.8, 1.9}));
+  // Symmetric.
+  const OrientedBox turned{{2.0, 2.2}, 0.7, 4.8, 1.9};
+  EXPECT_EQ(car.overlaps(turned), turned.overlaps(car));
+}
+
+}  // namespace
+}  // namespace arbiter::geometry

@@ -88,6 +88,9 @@ struct OrientedBox {
   BoundingBox bounds() const;
   /// Radius of the circumscribed circle (cheap broad-phase bound).
   double circumradius() const { return 0.5 * std::hypot(length, width); }
+  /// Whether the two boxes share a point (separating-axis test on the four edge normals;
+  /// touching boxes overlap).
+  bool overlaps(const OrientedBox& other) const;
 };
 
 }  // namespace arbiter::geometry
