@@ -7,6 +7,7 @@
 #include <optional>
 #include <tuple>
 
+#include "arbiter/behaviors/situation.hpp"
 #include "arbiter/planners/geometry_adapter.hpp"
 
 namespace arbiter::behaviors::detail {
@@ -100,7 +101,7 @@ bool CorridorPlanning::reusable(const Environment& env, const Command& command, 
   const Previous& p = *previous_;
   if (env.time - p.time >= replanPeriod_ - 1e-9 || env.time < p.time) return false;
   const auto& c = command.corridor->corridor;
-  if (c.lanelets != p.lanelets || c.targetLanelets != p.targetLanelets || leaders != p.leaders || stops != p.stops ||
+  if (c.targetLanelets != p.targetLanelets || leaders != p.leaders || stops != p.stops ||
       command.corridor->speedCap != p.speedCap) {
     return false;
   }
@@ -110,7 +111,25 @@ bool CorridorPlanning::reusable(const Environment& env, const Command& command, 
   const auto& q = rest.points.front();
   const double dx = q.position.x() - env.ego.pose.position.x;
   const double dy = q.position.y() - env.ego.pose.position.y;
-  return std::hypot(dx, dy) < 0.5 && std::abs(q.speed - env.ego.speed) < 0.5 && std::abs(q.time - env.time) < 0.11;
+  if (!(std::hypot(dx, dy) < 0.5 && std::abs(q.speed - env.ego.speed) < 0.5 && std::abs(q.time - env.time) < 0.11)) {
+    return false;
+  }
+  // The corridor moves on with the ego (a lanelet passed drops out, the next comes in): a plan
+  // that follows its lane still holds while its footprint circles stay inside today's corridor,
+  // sampled every 0.5 s (the planner kept them a margin inside the old one). A lane change's
+  // corridor changes its shape with its phase: it is replanned.
+  if (c.lanelets != p.lanelets) {
+    if (command.corridor->variant != geometry::Maneuver::Follow) return false;
+    double next = q.time;
+    for (const auto& point : rest.points) {
+      if (point.time + 1e-9 < next) continue;
+      next = point.time + 0.5;
+      const geometry::Pose2 pose{{point.position.x(), point.position.y()}, point.heading};
+      if (outsideCorridor(env, pose, c) > 0.0) return false;
+    }
+  }
+  // And while nothing predicted now runs into it (the verifier would reject it).
+  return !firstCollision(env, timedPoses(rest, rest.points.back().time - env.time)).has_value();
 }
 
 void CorridorPlanning::plan(const Environment& env, Command& command) {

@@ -35,7 +35,7 @@ std::string describe(double t, const ObjectState& o) {
 
 behaviors::Parameters driveBehaviorParameters() {
   behaviors::Parameters p;
-  p.replanPeriod = 0.5;
+  p.replanPeriod = 1.0;
   return p;
 }
 

@@ -4,7 +4,7 @@ target_compile_definitions(behaviors_test_support PRIVATE ARBITER_SHARED_DATA_DI
 arbiter_warnings(behaviors_test_support)
 
 arbiter_test(behaviors_tests
-  SOURCES graphs_test.cpp lane_test.cpp costs_test.cpp parking_test.cpp intersection_test.cpp merge_test.cpp harm_test.cpp emergency_test.cpp
+  SOURCES graphs_test.cpp lane_test.cpp replan_test.cpp costs_test.cpp parking_test.cpp intersection_test.cpp merge_test.cpp harm_test.cpp emergency_test.cpp
   LIBRARIES arbiter::behaviors arbiter::verification behaviors_test_support)
 
 # The contract properties on generated environments (RapidCheck; RC_PARAMS fixes the seed and a
