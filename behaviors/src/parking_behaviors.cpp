@@ -83,6 +83,7 @@ Command ParkingPlanning::command(const Environment& env, const Pose2& goal, cons
   problem.maxY = std::max(problem.start.position.y(), goal.position.y) + 25.0;
   problem.iterations = params.plannerIterations;
   problem.seed = params.seed;
+  problem.failureHook = params.failureHook;
   problem.wheelbase = env.vehicle.wheelbase;
   problem.maxSteeringRate = env.vehicle.maxSteeringRate;
   problem.maxSpeed = params.drivingSpeed;

@@ -335,6 +335,17 @@ struct CorridorPlanner::Impl {
 
   PlanResult plan(const CorridorProblem& problem) {
     PlanResult result;
+    if (options.failureHook) {
+      const InjectedFailure failure = options.failureHook();
+      if (failure == InjectedFailure::SolverFailed || failure == InjectedFailure::TimedOut) {
+        const bool timedOut = failure == InjectedFailure::TimedOut;
+        result.status = PlanStatus::kSolverFailed;
+        result.ipoptStatus = static_cast<int>(timedOut ? Ipopt::Maximum_CpuTime_Exceeded : Ipopt::Maximum_Iterations_Exceeded);
+        result.ipoptStatusName = timedOut ? "Maximum_CpuTime_Exceeded" : "Maximum_Iterations_Exceeded";
+        result.message = std::string("injected fault: ") + result.ipoptStatusName;
+        return result;
+      }
+    }
     std::optional<ReferenceGrid> grid;
     try {
       grid.emplace(problem, options);

@@ -348,8 +348,12 @@ ParkingResult planParking(const ParkingProblem& p) {
   }
   if (!(p.turningRadius > 0.0) || !(p.resolution > 0.0)) throw std::invalid_argument("parking: radius and resolution must be > 0");
 
-  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   ParkingResult result;
+  if (p.failureHook && p.failureHook() == InjectedFailure::NoPath) {
+    result.message = "injected fault: no path found";
+    return result;
+  }
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   auto space = std::make_shared<RS>(p.turningRadius);
   ob::RealVectorBounds bounds(2);
   bounds.setLow(0, p.minX);

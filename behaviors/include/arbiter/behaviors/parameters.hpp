@@ -164,6 +164,8 @@ struct ParkingParameters {
   double movingSpeed = 0.3;      ///< m/s: faster objects count as dynamic
   int plannerIterations = 3000;  ///< OMPL iterations (deterministic: no time limit)
   unsigned seed = 1;             ///< OMPL's random seed
+  /// Fault injection into the parking planner (planners/failure_hook.hpp); empty: off.
+  planners::FailureHook failureHook;
 };
 
 /// SafeStop: Contracts::lastResort(); stops in the lane with at most 4 m/s^2 and holds.

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "arbiter/planners/failure_hook.hpp"
 #include "arbiter/planners/types.hpp"
 
 namespace arbiter::planners {
@@ -56,6 +57,8 @@ struct PlannerOptions {
   std::vector<std::pair<std::string, std::string>> ipoptStringOptions;
   std::vector<std::pair<std::string, double>> ipoptNumericOptions;
   std::vector<std::pair<std::string, int>> ipoptIntegerOptions;
+  /// Fault injection (failure_hook.hpp): empty, the default, is off.
+  FailureHook failureHook;
 };
 
 enum class PlanStatus {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "arbiter/planners/failure_hook.hpp"
 #include "arbiter/planners/types.hpp"
 
 namespace arbiter::planners {
@@ -46,6 +47,8 @@ struct ParkingProblem {
   double maxSpeed = 1.5;          ///< m/s
   double acceleration = 0.5;      ///< m/s^2, also the deceleration into cusps and the goal
   double stepTime = 0.1;          ///< s between trajectory samples
+  /// Fault injection (failure_hook.hpp): empty, the default, is off.
+  FailureHook failureHook;
 };
 
 struct ParkingResult {
