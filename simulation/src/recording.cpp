@@ -42,6 +42,30 @@ double number(const Json& j, const char* key, const std::string& where) {
   return v.get<double>();
 }
 
+// Typed reads that name the element instead of passing nlohmann-json's own message on.
+std::string text(const Json& j, const char* key, const std::string& where) {
+  const Json& v = need(j, key, where);
+  if (!v.is_string()) throw std::runtime_error(where + ": \"" + key + "\" is not a string");
+  return v.get<std::string>();
+}
+
+const Json& array(const Json& v, const std::string& what, std::size_t size, const std::string& where) {
+  if (!v.is_array() || (size > 0 && v.size() != size)) {
+    throw std::runtime_error(where + ": " + what + " is not an array" + (size > 0 ? " of " + std::to_string(size) : std::string()));
+  }
+  return v;
+}
+
+Id identifier(const Json& v, const std::string& what, const std::string& where) {
+  if (!v.is_number_integer()) throw std::runtime_error(where + ": " + what + " is not an integer id");
+  return v.get<Id>();
+}
+
+double element(const Json& v, const std::string& what, const std::string& where) {
+  if (!v.is_number()) throw std::runtime_error(where + ": " + what + " is not a number");
+  return v.get<double>();
+}
+
 }  // namespace
 
 std::string writeHeader(const TraceHeader& h) {
@@ -72,7 +96,7 @@ TraceHeader parseHeader(std::string_view line) {
   Json j;
   try {
     j = Json::parse(line);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for a number beyond a double
     throw std::runtime_error(std::string("line 1: not JSON: ") + e.what());
   }
   const std::string where = "line 1 (header)";
@@ -80,24 +104,41 @@ TraceHeader parseHeader(std::string_view line) {
     throw std::runtime_error(where + ": not an arbiter drive trace (\"format\" is not \"" + kFormat + "\")");
   }
   TraceHeader h;
-  h.map = need(j, "map", where).get<std::string>();
+  h.map = text(j, "map", where);
   const Json& origin = need(j, "origin", where);
-  if (!origin.is_array() || origin.size() != 2) throw std::runtime_error(where + ": \"origin\" is not [lat, lon]");
+  if (!origin.is_array() || origin.size() != 2 || !origin[0].is_number() || !origin[1].is_number()) {
+    throw std::runtime_error(where + ": \"origin\" is not [lat, lon]");
+  }
   h.origin = {origin[0].get<double>(), origin[1].get<double>()};
-  h.lenient = j.value("lenient", false);
-  h.graph = need(j, "graph", where).get<std::string>();
-  for (const auto& v : need(j, "via", where)) h.via.push_back({v.at(0).get<Id>(), v.at(1).get<bool>()});
+  if (const auto it = j.find("lenient"); it != j.end()) {
+    if (!it->is_boolean()) throw std::runtime_error(where + ": \"lenient\" is not true or false");
+    h.lenient = it->get<bool>();
+  }
+  h.graph = text(j, "graph", where);
+  for (const auto& v : array(need(j, "via", where), "\"via\"", 0, where)) {
+    const auto& ref = array(v, "an element of \"via\" ([lanelet, inverted])", 2, where);
+    if (!ref[1].is_boolean()) throw std::runtime_error(where + ": an element of \"via\" has no true/false direction");
+    h.via.push_back({identifier(ref[0], "a lanelet of \"via\"", where), ref[1].get<bool>()});
+  }
   if (const auto it = j.find("parkingGoal"); it != j.end()) {
     behaviors::ParkingGoal g;
     g.pose = {{number(*it, "x", where), number(*it, "y", where)}, number(*it, "yaw", where)};
-    if (it->contains("area")) g.area = it->at("area").get<Id>();
+    if (it->contains("area")) g.area = identifier(it->at("area"), "\"parkingGoal\".\"area\"", where);
     h.parkingGoal = g;
   }
   h.replanPeriod = number(j, "replanPeriod", where);
-  h.seed = j.value("seed", std::uint64_t{0});
-  h.scenario = j.value("scenario", "");
-  h.prediction = j.value("prediction", "");
-  if (const auto it = j.find("nodes"); it != j.end()) h.nodes = it->get<std::vector<std::string>>();
+  if (const auto it = j.find("seed"); it != j.end()) {
+    if (!it->is_number_unsigned()) throw std::runtime_error(where + ": \"seed\" is not a whole number");
+    h.seed = it->get<std::uint64_t>();
+  }
+  if (j.contains("scenario")) h.scenario = text(j, "scenario", where);
+  if (j.contains("prediction")) h.prediction = text(j, "prediction", where);
+  if (const auto it = j.find("nodes"); it != j.end()) {
+    for (const auto& n : array(*it, "\"nodes\"", 0, where)) {
+      if (!n.is_string()) throw std::runtime_error(where + ": a name in \"nodes\" is not a string");
+      h.nodes.push_back(n.get<std::string>());
+    }
+  }
   return h;
 }
 
@@ -286,12 +327,14 @@ RecordedTick parseTick(std::string_view line) {
   Json j;
   try {
     j = Json::parse(line);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for a number beyond a double
     throw std::runtime_error(std::string("not JSON: ") + e.what());
   }
   const std::string where = "tick line";
+  if (!j.is_object()) throw std::runtime_error(where + ": not a JSON object");
   RecordedTick r;
-  r.tick = need(j, "tick", where).get<std::uint64_t>();
+  if (!need(j, "tick", where).is_number_unsigned()) throw std::runtime_error(where + ": \"tick\" is not a whole number");
+  r.tick = j.at("tick").get<std::uint64_t>();
   r.time = number(j, "time", where);
   const Json& e = need(j, "ego", where);
   r.ego.pose = {{number(e, "x", where), number(e, "y", where)}, number(e, "yaw", where)};
@@ -299,33 +342,43 @@ RecordedTick parseTick(std::string_view line) {
   r.ego.acceleration = number(e, "acceleration", where);
   r.ego.curvature = number(e, "curvature", where);
   r.ego.steeringAngle = number(e, "steering", where);
-  for (const auto& jo : need(j, "objects", where)) {
+  for (const auto& jo : array(need(j, "objects", where), "\"objects\"", 0, where)) {
+    if (!jo.is_object()) throw std::runtime_error(where + ": an element of \"objects\" is not an object");
     behaviors::Object o;
-    o.id = jo.at("id").get<Id>();
-    const auto type = behaviors::objectTypeFromString(jo.at("type").get<std::string>());
-    if (!type) throw std::runtime_error(where + ": object " + std::to_string(o.id) + " has an unknown type");
+    o.id = identifier(need(jo, "id", where + ": object"), "an object's \"id\"", where);
+    const std::string at = where + ": object " + std::to_string(o.id);
+    const auto type = behaviors::objectTypeFromString(text(jo, "type", at));
+    if (!type) throw std::runtime_error(at + " has an unknown type");
     o.type = *type;
-    o.length = jo.at("length").get<double>();
-    o.width = jo.at("width").get<double>();
-    o.pose = {{jo.at("x").get<double>(), jo.at("y").get<double>()}, jo.at("yaw").get<double>()};
-    o.speed = jo.at("speed").get<double>();
-    o.acceleration = jo.at("acceleration").get<double>();
+    o.length = number(jo, "length", at);
+    o.width = number(jo, "width", at);
+    if (!(o.length > 0.0 && o.width > 0.0)) throw std::runtime_error(at + ": \"length\" and \"width\" must be > 0");
+    o.pose = {{number(jo, "x", at), number(jo, "y", at)}, number(jo, "yaw", at)};
+    o.speed = number(jo, "speed", at);
+    o.acceleration = number(jo, "acceleration", at);
     const bool isKnown = jo.contains("prediction");
     if (isKnown) {
-      for (const auto& s : jo.at("prediction")) {
-        o.prediction.push_back({s.at(0).get<double>(), {{s.at(1).get<double>(), s.at(2).get<double>()}, s.at(3).get<double>()},
-                                s.at(4).get<double>()});
+      for (const auto& p : array(jo.at("prediction"), "\"prediction\"", 0, at)) {
+        const auto& s = array(p, "a predicted state ([t, x, y, yaw, v])", 5, at);
+        const std::string state = "a predicted state";
+        o.prediction.push_back({element(s[0], state, at), {{element(s[1], state, at), element(s[2], state, at)}, element(s[3], state, at)},
+                                element(s[4], state, at)});
       }
     }
     r.objects.push_back(std::move(o));
     r.known.push_back(isKnown);
   }
-  for (const auto& l : need(j, "lights", where)) {
-    const auto c = colorFromString(l.at(1).get<std::string>());
+  for (const auto& l : array(need(j, "lights", where), "\"lights\"", 0, where)) {
+    const auto& light = array(l, "an element of \"lights\" ([id, colour])", 2, where);
+    if (!light[1].is_string()) throw std::runtime_error(where + ": a light's colour is not a string");
+    const auto c = colorFromString(light[1].get<std::string>());
     if (!c) throw std::runtime_error(where + ": unknown light colour");
-    r.lights.push_back({l.at(0).get<Id>(), *c});
+    r.lights.push_back({identifier(light[0], "a light's id", where), *c});
   }
-  r.parkingGoal = j.value("parkingGoal", true);
+  if (const auto it = j.find("parkingGoal"); it != j.end()) {
+    if (!it->is_boolean()) throw std::runtime_error(where + ": \"parkingGoal\" is not true or false");
+    r.parkingGoal = it->get<bool>();
+  }
   r.decision = need(j, "decision", where).dump();
   return r;
 }

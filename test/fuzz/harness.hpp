@@ -34,6 +34,8 @@ void traceJsonl(std::string_view input);
 void osmReader(std::string_view input);
 void lanelet2Loader(std::string_view input);
 void commonroadLoader(std::string_view input);
+/// `arbiter drive`'s trace.jsonl (simulation/recording.hpp); built where the simulator is.
+void driveTrace(std::string_view input);
 
 struct Harness {
   const char* name;  ///< also the folder of its regressions: test/fuzz/regressions/<name>/

@@ -26,6 +26,9 @@ const Harness kHarnesses[] = {
     {"graphJson", arbiter::fuzz::graphJson},           {"replayFile", arbiter::fuzz::replayFile},
     {"traceJsonl", arbiter::fuzz::traceJsonl},         {"osmReader", arbiter::fuzz::osmReader},
     {"lanelet2Loader", arbiter::fuzz::lanelet2Loader}, {"commonroadLoader", arbiter::fuzz::commonroadLoader},
+#if defined(ARBITER_FUZZ_HAVE_SIMULATION)
+    {"driveTrace", arbiter::fuzz::driveTrace},
+#endif
 };
 
 std::string readFile(const fs::path& path) {

@@ -58,6 +58,9 @@ std::vector<std::filesystem::path> exampleGraphs() {
 
 std::vector<Seed> generatedSeeds(const std::string& harness) {
   std::vector<Seed> seeds;
+#if defined(ARBITER_FUZZ_HAVE_SIMULATION)
+  if (harness == "driveTrace") return driveTraceSeeds();
+#endif
   if (harness != "replayFile" && harness != "traceJsonl") return seeds;
   for (const auto& path : exampleGraphs()) {
     const auto structure = ver::readGraphFile(path);

@@ -25,4 +25,7 @@ struct SeedFiles {
 };
 SeedFiles seedFiles(const std::string& harness);
 
+/// The driveTrace harness's generated seeds (simulation_harnesses.cpp; where the simulator is).
+std::vector<Seed> driveTraceSeeds();
+
 }  // namespace arbiter::fuzz

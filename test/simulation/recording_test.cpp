@@ -211,3 +211,53 @@ TEST(Recording, TheReplayReadsTracesWithAndWithoutTheViewerFields) {
 
 }  // namespace
 }  // namespace arbiter::simulation
+
+namespace arbiter::simulation {
+namespace {
+
+/// The message parseHeader or parseTick throws for `line` ("" if it accepts it).
+template <typename Parse>
+std::string errorOf(Parse parse, const std::string& line) {
+  try {
+    parse(line);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// A damaged trace gets a message naming the element that is wrong (found by the campaign's
+// probes of `arbiter drive --replay`, issue #16), never nlohmann-json's own text
+// ("[json.exception.type_error.302] type must be string"), which names no element.
+TEST(Recording, DamagedTraceLinesNameTheElementThatIsWrong) {
+  const auto header = [](const std::string& map) {
+    return R"({"format":"arbiter-drive-trace","version":1,"map":)" + map +
+           R"(,"origin":[49,8.4],"graph":"full","via":[[1,false]],"replanPeriod":0.5})";
+  };
+  const auto parseH = [](const std::string& l) { parseHeader(l); };
+  EXPECT_EQ(errorOf(parseH, header("\"town\"")), "");
+  EXPECT_EQ(errorOf(parseH, header("5")), "line 1 (header): \"map\" is not a string");
+  const std::string badVia = R"({"format":"arbiter-drive-trace","map":"town","origin":[49,8.4],"graph":"full","via":[[1]],"replanPeriod":0})";
+  EXPECT_NE(errorOf(parseH, badVia).find("an element of \"via\""), std::string::npos) << errorOf(parseH, badVia);
+
+  const auto tick = [](const std::string& objects, const std::string& lights) {
+    return R"({"tick":1,"time":0,"ego":{"x":0,"y":0,"yaw":0,"speed":0,"acceleration":0,"curvature":0,"steering":0},"objects":)" +
+           objects + R"(,"lights":)" + lights + R"(,"decision":{}})";
+  };
+  const auto parseT = [](const std::string& l) { parseTick(l); };
+  const std::string car = R"({"id":7,"type":"car","length":4.5,"width":1.8,"x":1,"y":2,"yaw":0,"speed":3,"acceleration":0})";
+  EXPECT_EQ(errorOf(parseT, tick("[" + car + "]", R"([[3,"red"]])")), "");
+  EXPECT_EQ(errorOf(parseT, tick(R"([{"id":7}])", "[]")), "tick line: object 7: missing \"type\"");
+  EXPECT_EQ(errorOf(parseT, tick(R"([{"id":7,"type":"car","length":-1,"width":1.8,"x":1,"y":2,"yaw":0,"speed":3,"acceleration":0}])", "[]")),
+            "tick line: object 7: \"length\" and \"width\" must be > 0");
+  EXPECT_EQ(errorOf(parseT, tick(R"([{"id":7,"type":"car","length":4.5,"width":"x","x":1,"y":2,"yaw":0,"speed":3,"acceleration":0}])", "[]")),
+            "tick line: object 7: \"width\" is not a number");
+  EXPECT_EQ(errorOf(parseT, tick("[]", "[[1]]")), "tick line: an element of \"lights\" ([id, colour]) is not an array of 2");
+  EXPECT_EQ(errorOf(parseT, tick("[]", R"([[1,"red"]])").replace(8, 1, "\"a\"")), "tick line: \"tick\" is not a whole number");
+  // A number beyond the range of a double: nlohmann-json's out_of_range, once let through.
+  EXPECT_EQ(errorOf(parseT, tick("[]", "[]").replace(8, 1, "1e999")).rfind("not JSON: ", 0), 0u);
+  EXPECT_EQ(errorOf(parseH, header("\"town\",\"seed\":1e999")).rfind("line 1: not JSON: ", 0), 0u);
+}
+
+}  // namespace
+}  // namespace arbiter::simulation
