@@ -44,7 +44,7 @@ struct Simulation::Impl {
       : setup(std::move(s)),
         config(std::move(c)),
         stack(behaviors::makeStack(config.graph, config.behaviors)),
-        graph(stack.graph()),
+        graph(config.makeGraph ? config.makeGraph(stack) : stack.graph()),
         checks(graph->structure()),
         vehicle(VehicleLimits::from(config.vehicle),
                 KinematicBicycle::stateAt(setup.start, setup.startSpeed, VehicleLimits::from(config.vehicle))),
@@ -186,6 +186,14 @@ struct Simulation::Impl {
     for (const auto& s : truth) {
       if (geometry::distance(s.pose.position, env.ego.pose.position) <= config.sensors.range) {
         known.push_back(s.knownFuture.size() >= 2);
+      }
+    }
+    if (config.perceptionFault) {
+      config.perceptionFault(t, env.objects);
+      known.clear();  // the recorder's flags follow what is left, by id
+      for (const auto& o : env.objects) {
+        const auto it = std::find_if(truth.begin(), truth.end(), [&o](const ObjectState& s) { return s.id == o.id; });
+        known.push_back(it != truth.end() && it->knownFuture.size() >= 2);
       }
     }
     env.prepare();

@@ -187,6 +187,20 @@ if(TARGET arbiter_properties AND TARGET arbiter_behaviors)
     ARGS campaign --ticks 0x10)
   arbiter_cli_test(campaign_rate_out_of_range EXIT 2 ERROR "--fault-rate: expected a probability from 0 to 1"
     ARGS campaign --fault-rate 1.5)
-  arbiter_cli_test(campaign_full_needs_simulator EXIT 2 ERROR "needs the simulator"
-    ARGS campaign --graph full)
+  arbiter_cli_test(campaign_map_needs_full_graph EXIT 2 ERROR "--map, --drive-ticks and --trace go with --graph full"
+    ARGS campaign --map town)
+endif()
+
+# The closed-loop campaign (docs/reliability.md, "Closed loop"): a few hundred ticks of the full
+# graph over three short drives of the town with faults five times as frequent as the default,
+# so that most kinds take effect; every tick decides, nothing escapes a tick.
+if(TARGET arbiter_simulation AND TARGET arbiter_properties)
+  arbiter_cli_test(campaign_full EXIT 0
+    OUTPUT "drives: 3, ticks: 400 .*ticks without a decision, contracts kept: 0 .*decisions whose command threw or overran: 0 .*run-time checks \\(I1-I6\\) failed, contracts kept: 0 .*crashes \\(exceptions out of a tick\\): 0 .*campaign PASSED"
+    ARGS campaign --graph full --ticks 400 --drive-ticks 150 --seed 3 --fault-rate 0.05 --breach-rate 0.01)
+  arbiter_cli_test(campaign_full_json EXIT 0
+    OUTPUT "\"crashes\": 0,.*\"failedCommandDecisions\": 0,.*\"passed\": true,.*\"runtimeCheckFailures\": 0,.*\"ticksWithoutDecision\": 0,"
+    ARGS campaign --graph full --ticks 100 --seed 4 --fault-rate 0.05 --json)
+  arbiter_cli_test(campaign_full_missing_map EXIT 2 ERROR "no-such-map.osm"
+    ARGS campaign --graph full --ticks 10 --map no-such-map.osm)
 endif()

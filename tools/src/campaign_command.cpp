@@ -9,6 +9,8 @@
 
 #include "arbiter/tools/subcommand.hpp"
 
+#include "campaign_closed_loop.hpp"
+
 #if defined(ARBITER_HAVE_PROPERTIES) && defined(ARBITER_HAVE_BEHAVIORS)
 
 #include <array>
@@ -397,14 +399,26 @@ constexpr const char* kUsage =
     "fake clock). On ticks where every declared contract holds, every tick must hand out a verified or\n"
     "trusted command (I1) and no exception may leave a tick; on a share of ticks a declared contract is\n"
     "broken on purpose, and the kernel's monitor must flag each breach that took effect.\n"
-    "--graph full (the closed loop with the automated-driving graph) needs the simulator.\n\n"
-    "  --ticks N            ticks in all, 1..1e9 (default 1000000)\n"
+    "\n"
+    "--graph full drives the automated-driving graph in closed loop (the simulator of `arbiter drive`)\n"
+    "on each --map in turn (the town: its default route first, then random routes; a file: random\n"
+    "routes), each behavior inside its time budget, with faults drawn per tick: the faults above in\n"
+    "the real behaviors, cost estimators and verifier, Ipopt failing or timing out, OMPL finding no\n"
+    "path, NaN or Inf in a prediction, sensor dropouts and objects that jump. It reports the ticks\n"
+    "without a decision, decisions whose command failed, failed run-time checks (I1-I6), crashes\n"
+    "(each must be 0), contract breaches, collisions with the ticks before each, and the time each\n"
+    "behavior took.\n\n"
+    "  --ticks N            ticks in all, 1..1e9 (default 1000000; full: 100000)\n"
     "  --seed S             seed of the graphs, inputs and faults, 0..2^64-1 (default 1)\n"
-    "  --ticks-per-graph N  ticks on each random graph, 1..1e9 (default 500)\n"
-    "  --fault-rate P       chance per node and tick of a fault, 0..1 (default 0.1)\n"
-    "  --breach-rate P      chance per tick of one contract breach, 0..1 (default 0.02)\n"
+    "  --ticks-per-graph N  random: ticks on each random graph, 1..1e9 (default 500)\n"
+    "  --fault-rate P       chance per node and tick of a fault, 0..1 (default 0.1; full: 0.01, also\n"
+    "                       per tick for each fault of the verifier, the planners and perception)\n"
+    "  --breach-rate P      chance per tick of one contract breach, 0..1 (default 0.02; full: 0.001)\n"
+    "  --map M              full: 'town' or a Lanelet2/CommonRoad file; repeatable (default town)\n"
+    "  --drive-ticks N      full: at most N ticks per drive, 1..1e9 (default 3000)\n"
+    "  --trace DIR          full: each drive's trace to DIR/drive-<n>.jsonl (arbiter view reads it)\n"
     "  --json               the report as JSON on stdout\n\n"
-    "exit codes: 0 every check held, 1 a check failed, 2 bad usage\n";
+    "exit codes: 0 every check held, 1 a check failed, 2 bad usage or a map that cannot be driven\n";
 
 // Decimal digits only (no sign, no hex, no exponent), within [lo, hi].
 std::optional<std::uint64_t> parseCount(std::string_view text, std::uint64_t lo, std::uint64_t hi) {
@@ -488,6 +502,8 @@ void printJson(std::ostream& out, const Options& o, const Report& r) {
 
 int runCampaign(Args args) {
   Options o;
+  ClosedLoopOptions closed;
+  bool ticksGiven = false, faultRateGiven = false, breachRateGiven = false;
   std::string graph = "random";
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string_view a = args[i];
@@ -513,6 +529,20 @@ int runCampaign(Args args) {
       const auto n = v ? parseCount(*v, 1, 1'000'000'000) : std::nullopt;
       if (!n) return bad("expected a whole number of ticks from 1 to 1000000000");
       (a == "--ticks" ? o.ticks : o.ticksPerGraph) = *n;
+      ticksGiven = ticksGiven || a == "--ticks";
+    } else if (a == "--drive-ticks") {
+      const auto v = value();
+      const auto n = v ? parseCount(*v, 1, 1'000'000'000) : std::nullopt;
+      if (!n) return bad("expected a whole number of ticks from 1 to 1000000000");
+      closed.driveTicks = *n;
+    } else if (a == "--trace") {
+      const auto v = value();
+      if (!v || v->empty()) return bad("expected a directory");
+      closed.traceDir = std::string(*v);
+    } else if (a == "--map") {
+      const auto v = value();
+      if (!v || v->empty()) return bad("expected 'town' or a map file");
+      closed.maps.emplace_back(*v);
     } else if (a == "--seed") {
       const auto v = value();
       const auto n = v ? parseCount(*v, 0, std::numeric_limits<std::uint64_t>::max()) : std::nullopt;
@@ -523,13 +553,22 @@ int runCampaign(Args args) {
       const auto p = v ? parseProbability(*v) : std::nullopt;
       if (!p) return bad("expected a probability from 0 to 1");
       (a == "--fault-rate" ? o.faultRate : o.breachRate) = *p;
+      (a == "--fault-rate" ? faultRateGiven : breachRateGiven) = true;
     } else {
       std::cerr << "arbiter campaign: unknown option '" << a << "'\n\n" << kUsage;
       return kExitBadInput;
     }
   }
   if (graph == "full") {
-    std::cerr << "arbiter campaign: --graph full runs the closed loop, which needs the simulator; this build has none\n";
+    if (ticksGiven) closed.ticks = o.ticks;
+    if (faultRateGiven) closed.faultRate = o.faultRate;
+    if (breachRateGiven) closed.breachRate = o.breachRate;
+    closed.seed = o.seed;
+    closed.json = o.json;
+    return runClosedLoopCampaign(closed);
+  }
+  if (!closed.maps.empty() || closed.driveTicks != ClosedLoopOptions{}.driveTicks || !closed.traceDir.empty()) {
+    std::cerr << "arbiter campaign: --map, --drive-ticks and --trace go with --graph full\n";
     return kExitBadInput;
   }
   const Report report = Campaign(o).run();

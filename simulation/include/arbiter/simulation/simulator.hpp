@@ -68,6 +68,12 @@ struct SimulationConfig {
   double settleTime = 5.0;  ///< s simulated after the goal is reached (SafeStop holds)
   double stuckTime = 150.0; ///< s without 1 m of progress end the drive
   std::string scenario;     ///< name, for the summary
+  // Fault injection (the closed-loop fault campaign, docs/reliability.md). Both empty: off.
+  /// Builds the graph from the stack instead of stack.graph() (e.g. over decorated behaviors).
+  std::function<std::unique_ptr<behaviors::DrivingGraph>(const behaviors::DrivingStack&)> makeGraph;
+  /// Changes what the sensors saw (objects dropped, moved, predictions broken) at `time`, before
+  /// Environment::prepare().
+  std::function<void(double time, std::vector<behaviors::Object>& objects)> perceptionFault;
 };
 
 /// One decision tick, as the summary and the pictures need it.
