@@ -7,12 +7,19 @@
 
 #include "arbiter/behaviors/driving_behaviors.hpp"
 #include "arbiter/behaviors/situation.hpp"
+#include "corridor_planning.hpp"
 #include "lane_tools.hpp"
 
 namespace arbiter::behaviors {
 
 // ---------------------------------------------------------------------------------------------
 // FollowLane
+
+namespace {
+/// m: a footprint (the planner's circles) this far over the ego lane's bounds counts as
+/// straddling two lanes (corridor_planning.cpp refuses starts beyond 0.2 m).
+constexpr double kStraddling = 0.1;
+}  // namespace
 
 FollowLane::FollowLane(std::string name, RoadMode mode, std::shared_ptr<const Parameters> params,
                        std::shared_ptr<SharedMemory> memory)
@@ -39,8 +46,43 @@ Command FollowLane::command(const Environment& env, Time) {
     if (auto cut = detail::untilLeavingHighway(env, *corridor, options)) corridor = std::move(cut);
   }
   CorridorRequest request;
+  // Straddling two lanes (a lane change that ended half-way: its behavior failed or lost
+  // control), the ego lane's own corridor does not hold the footprint and the planner refuses
+  // such a start, so the car would stand there for good. Drive back into the lane instead,
+  // through a corridor over both lanes that narrows to the ego lane (a lane change from the
+  // neighbour the footprint reaches into).
+  if (detail::outsideCorridor(env, *corridor) > kStraddling) {
+    if (auto back = backIntoLane(env, options)) {
+      request.corridor = std::move(*back);
+      request.variant = request.corridor.kind == geometry::Corridor::Kind::LaneChangeLeft
+                            ? geometry::Maneuver::LaneChangeLeft
+                            : geometry::Maneuver::LaneChangeRight;
+      request.note = "back into the lane";
+      return corridorCommand(env, std::move(request));
+    }
+  }
   request.corridor = std::move(*corridor);
   return corridorCommand(env, std::move(request));
+}
+
+std::optional<geometry::Corridor> FollowLane::backIntoLane(const Environment& env,
+                                                           const geometry::CorridorOptions& options) const {
+  const auto& map = env.map->map();
+  const auto* lane = map.directed(*env.egoLanelet);
+  if (lane == nullptr) return std::nullopt;
+  const double lateral = lane->centre.project(env.ego.pose.position).lateral;  // > 0: left of the centre
+  const geometry::Side out = lateral > 0.0 ? geometry::Side::Left : geometry::Side::Right;
+  const geometry::Side back = lateral > 0.0 ? geometry::Side::Right : geometry::Side::Left;
+  const auto neighbour = changeTarget(map, *env.egoLanelet, out);
+  if (!neighbour) return std::nullopt;
+  // Back within a few seconds, never in less than 20 m.
+  const double cut = std::max(20.0, 3.0 * std::max(0.0, env.ego.speed));
+  auto corridor = geometry::laneChangeCorridor(map, *env.route, *neighbour, back, cut, options);
+  if (!corridor || corridor->targetLanelets.empty() || corridor->targetLanelets.front() != *env.egoLanelet) {
+    return std::nullopt;
+  }
+  if (detail::outsideCorridor(env, *corridor) > kStraddling) return std::nullopt;
+  return corridor;
 }
 
 // ---------------------------------------------------------------------------------------------

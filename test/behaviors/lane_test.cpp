@@ -40,6 +40,35 @@ TEST(FollowEgoLane, InvocableOnTheRouteAndItsTrajectoryVerifies) {
   EXPECT_TRUE(verdict.accepted) << verdict.reason.view();
 }
 
+// A lane change that ended half-way (its behavior failed for a tick, then was no longer
+// invocable) leaves the ego straddling two lanes; the ego lane's own corridor does not hold it.
+// FollowEgoLane drives back into its lane instead of leaving SafeStop to stand there for good.
+class StraddlingTwoLanes : public ::testing::TestWithParam<double> {};
+
+TEST_P(StraddlingTwoLanes, FollowEgoLaneDrivesBackIntoItsLane) {
+  ARBITER_REQUIRE_MAP(map, kUs101);
+  const double speed = GetParam();
+  auto env = situation(map, kMiddle, 20.0, speed, kMiddleEnd);
+  for (const double lateral : {1.3, -1.3}) {  // over the left bound, then over the right one
+    env.ego.pose = test::poseOn(*map, kMiddle, 20.0, lateral);
+    env.prepare();
+    ASSERT_EQ(env.egoLanelet, kMiddle);
+    FollowLane follow("FollowEgoLane", RoadMode::Urban, defaults(), nullptr);
+    ASSERT_TRUE(follow.invocation(env, Time{0.0}));
+    const Command c = follow.command(env, Time{0.0});
+    ASSERT_TRUE(c.hasTrajectory()) << "lateral " << lateral << ": " << c.plan.message;
+    EXPECT_EQ(c.note, "back into the lane");
+    const auto verdict = drivingVerifier()(env, c, Time{0.0});
+    EXPECT_TRUE(verdict.accepted) << verdict.reason.view();
+    // Where the plan ends, the ego is back near its lane's centre line.
+    const auto& end = c.trajectory.points.back();
+    const auto onLane = map->map().directedAt(kMiddle).centre.project(Point2{end.position.x(), end.position.y()});
+    EXPECT_LT(std::abs(onLane.lateral), 0.5) << "lateral " << lateral << " ends " << onLane.lateral << " m off";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Speeds, StraddlingTwoLanes, ::testing::Values(0.0, 13.0));
+
 TEST(FollowEgoLane, NotInvocableOffTheRoute) {
   ARBITER_REQUIRE_MAP(map, kUs101);
   auto env = situation(map, kMiddle, 20.0, 13.0, kMiddleEnd);

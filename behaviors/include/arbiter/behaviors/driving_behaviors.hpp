@@ -105,6 +105,8 @@ class FollowLane final : public DrivingBehavior {
   Command command(const Environment& env, Time now) override;
 
  private:
+  /// The corridor back into the ego lane from the neighbour lane the footprint reaches into.
+  std::optional<geometry::Corridor> backIntoLane(const Environment& env, const geometry::CorridorOptions& options) const;
   RoadMode mode_;
 };
 
