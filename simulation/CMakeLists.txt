@@ -15,7 +15,8 @@ arbiter_module(simulation SOURCES
   src/runtime_checks.cpp
   src/recording.cpp
   src/simulator.cpp
-  src/drive.cpp)
+  src/drive.cpp
+  src/commonroad_run.cpp)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(arbiter_simulation
   PUBLIC arbiter::behaviors arbiter::verification arbiter::geometry

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace arbiter::geometry {
@@ -19,7 +20,7 @@ std::array<Point2, 4> OrientedBox::corners() const {
 }
 
 bool OrientedBox::overlaps(const OrientedBox& other) const {
-  if (distance(centre, other.centre) > circumradius() + other.circumradius()) return false;
+  if (geometry::distance(centre, other.centre) > circumradius() + other.circumradius()) return false;
   const auto ca = corners();
   const auto cb = other.corners();
   for (const double angle : {yaw, yaw + 0.5 * std::numbers::pi, other.yaw, other.yaw + 0.5 * std::numbers::pi}) {
@@ -34,6 +35,30 @@ bool OrientedBox::overlaps(const OrientedBox& other) const {
     if (maxA < minB || maxB < minA) return false;
   }
   return true;
+}
+
+namespace {
+double pointSegmentDistance(Point2 p, Point2 a, Point2 b) {
+  const Point2 ab = b - a;
+  const double len2 = dot(ab, ab);
+  const double u = len2 > 0.0 ? std::clamp(dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+  return distance(p, a + ab * u);
+}
+}  // namespace
+
+double OrientedBox::distance(const OrientedBox& other) const {
+  if (overlaps(other)) return 0.0;
+  // Separate convex boxes: the nearest pair of points has a corner of one of them.
+  const auto ca = corners();
+  const auto cb = other.corners();
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < 4; ++i) {
+    for (std::size_t k = 0; k < 4; ++k) {
+      best = std::min(best, pointSegmentDistance(ca[i], cb[k], cb[(k + 1) % 4]));
+      best = std::min(best, pointSegmentDistance(cb[i], ca[k], ca[(k + 1) % 4]));
+    }
+  }
+  return best;
 }
 
 BoundingBox OrientedBox::bounds() const {

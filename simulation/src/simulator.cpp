@@ -55,6 +55,8 @@ struct Simulation::Impl {
     Random root(config.seed);
     traffic = std::make_unique<Traffic>(setup.map, config.traffic, root.fork(1).next());
     traffic->populate(egoView(std::nullopt));
+    for (const auto& r : setup.recordedVehicles) traffic->addRecorded(r);
+    sum.minDistance = kInf;
     lastProgress = setup.start.position;
     timeLimit = config.timeLimit > 0.0 ? config.timeLimit
                                        : 180.0 + (setup.route ? setup.route->length() : 1000.0) / 4.0;
@@ -252,6 +254,13 @@ struct Simulation::Impl {
     const geometry::OrientedBox body{env.ego.pose.position, env.ego.pose.yaw, config.vehicle.length() - 0.2,
                                      config.vehicle.width() - 0.2};
     if (!onRoad(body)) ++sum.offroadTicks;
+    {
+      const geometry::OrientedBox footprint{env.ego.pose.position, env.ego.pose.yaw, config.vehicle.length(), config.vehicle.width()};
+      for (const auto& o : truth) {
+        const double d = footprint.distance({o.pose.position, o.pose.yaw, o.length, o.width});
+        sum.minDistance = std::min(sum.minDistance, d);
+      }
+    }
     if (std::abs(env.ego.speed) > 1.0) {
       for (const auto& o : truth) {
         const Point2 d = o.pose.position - env.ego.pose.position;
@@ -333,6 +342,7 @@ struct Simulation::Impl {
         if (!touching.count(o.id)) {
           ++sum.collisions;
           sum.collisionDetails.push_back(describe(tk + dt, o));
+          sum.collisionEvents.push_back({tk + dt, o, c1, vehicle.state().speed});
         }
       }
       touching = std::move(now);

@@ -54,6 +54,9 @@ struct Traffic::Impl {
     double stoppedFor = 0.0;
     double escapeUntil = -1.0;
     Random rng;
+    bool recorded = false;  ///< a recorded road user (RecordedVehicle): leaves at its road's end
+    std::vector<int> plan;  ///< recorded: the nodes its recording passes, in order
+    double appearAt = 0.0;
   };
   struct Pedestrian {
     Id id = 0;
@@ -88,6 +91,7 @@ struct Traffic::Impl {
   TrafficParameters p;
   Random rng;
   std::vector<Vehicle> vehicles;
+  std::vector<Vehicle> arrivals;  ///< recorded vehicles that have not appeared yet
   std::vector<Pedestrian> pedestrians;
   std::vector<ObjectState> external;
   std::vector<std::vector<Occupant>> occupancy;
@@ -232,6 +236,14 @@ struct Traffic::Impl {
     while (remaining(v) < p.lookAhead && v.path.size() < 40) {
       const auto& succ = node(v.path.back()).successors;
       if (succ.empty()) return;
+      if (v.recorded) {
+        // Along its recording where it goes on: the planned node after the last one of the path.
+        const auto at = std::find(v.plan.begin(), v.plan.end(), v.path.back());
+        if (at != v.plan.end() && at + 1 != v.plan.end() && std::find(succ.begin(), succ.end(), *(at + 1)) != succ.end()) {
+          v.path.push_back(*(at + 1));
+          continue;
+        }
+      }
       double total = 0.0;
       for (const int s : succ) total += std::abs(node(s).turn) < 0.35 ? p.straightWeight : 1.0;
       double pick = v.rng.uniform() * total;
@@ -539,7 +551,7 @@ struct Traffic::Impl {
     for (std::size_t i = 0; i < vehicles.size(); ++i) {
       auto& v = vehicles[i];
       if (v.path.empty()) {
-        place(v, p.spawnDistance);  // waiting for a free place
+        if (!v.recorded) place(v, p.spawnDistance);  // waiting for a free place
         continue;
       }
       v.accel = accel[i];
@@ -568,6 +580,8 @@ struct Traffic::Impl {
       }
       if (!v.path.empty()) extend(v);
       // Reached the end of the road, or stuck for two minutes: reappears elsewhere.
+      // A recorded vehicle leaves at the end of its road.
+      if (v.recorded) continue;
       if (v.path.empty() || v.stoppedFor > 120.0) {
         v.path.clear();
         place(v, p.spawnDistance);  // when no place is free it tries again next step
@@ -763,6 +777,41 @@ void Traffic::populate(const EgoView& ego) {
   m.rebuildOccupancy();
 }
 
+bool Traffic::addRecorded(const RecordedVehicle& r) {
+  auto& m = *impl_;
+  std::vector<int> plan;
+  for (const auto& ref : r.lanes) {
+    const int n = m.net.index(ref);
+    if (n >= 0 && (plan.empty() || plan.back() != n)) plan.push_back(n);
+  }
+  if (plan.empty()) return false;
+  Impl::Vehicle v = m.makeVehicle(r.initial.id);
+  v.type = r.initial.type;
+  v.length = r.initial.length;
+  v.width = r.initial.width;
+  v.recorded = true;
+  v.appearAt = r.appearAt;
+  v.plan = plan;
+  const auto& nd = m.node(plan.front());
+  const auto proj = nd.lanelet->centre.project(r.initial.pose.position);
+  v.path = {plan.front()};
+  v.s = proj.s;
+  v.speed = std::max(0.0, r.initial.speed);
+  // Its desired speed: the recorded one where it is faster than the limit (a driver's own pace).
+  v.factor = nd.speedLimit > 0.0 ? std::clamp(v.speed / nd.speedLimit, 1.0, 1.5) : 1.0;
+  // It starts where it was recorded, and blends onto the lane's centre as in a lane change.
+  v.lateral = v.lateral0 = proj.lateral;
+  v.changeTime = std::abs(proj.lateral) > 0.1 ? 0.0 : -1.0;
+  v.nextMobil = r.appearAt + m.p.mobilInterval;
+  m.extend(v);
+  if (r.appearAt <= m.now) {
+    m.vehicles.push_back(std::move(v));
+  } else {
+    m.arrivals.push_back(std::move(v));
+  }
+  return true;
+}
+
 void Traffic::setExternal(std::vector<ObjectState> external) { impl_->external = std::move(external); }
 
 void Traffic::step(double time, double dt, const EgoView& ego) {
@@ -773,6 +822,14 @@ void Traffic::step(double time, double dt, const EgoView& ego) {
   for (const auto& r : ego.ahead) {
     const int n = m.net.index(r);
     if (n >= 0) m.egoAhead.push_back(n);
+  }
+  for (auto it = m.arrivals.begin(); it != m.arrivals.end();) {
+    if (it->appearAt <= time + 1e-9) {
+      m.vehicles.push_back(std::move(*it));
+      it = m.arrivals.erase(it);
+    } else {
+      ++it;
+    }
   }
   m.rebuildOccupancy();
   m.drive(dt);

@@ -188,5 +188,20 @@ TEST(geometry_OrientedBox, OverlapsAsTheSeparatingAxesSay) {
   EXPECT_EQ(car.overlaps(turned), turned.overlaps(car));
 }
 
+// The simulator's minimum distance (CommonRoad scores): outline to outline, 0 when they overlap.
+TEST(geometry_OrientedBox, DistanceIsTheGapBetweenOutlines) {
+  const OrientedBox car{{0.0, 0.0}, 0.0, 4.8, 1.9};
+  EXPECT_DOUBLE_EQ(car.distance({{4.0, 0.0}, 0.0, 4.8, 1.9}), 0.0);
+  EXPECT_NEAR(car.distance({{5.8, 0.0}, 0.0, 4.8, 1.9}), 1.0, 1e-12);   // bumper to bumper
+  EXPECT_NEAR(car.distance({{0.0, 3.4}, 0.0, 4.8, 1.9}), 1.5, 1e-12);   // side by side
+  // Diagonal: corner (2.4, 0.95) to corner (5.4, 4.95): 3 by 4 m.
+  EXPECT_NEAR(car.distance({{7.8, 5.9}, 0.0, 4.8, 1.9}), 5.0, 1e-12);
+  // A corner of a turned box facing the car's side: only corner-to-edge distances see it.
+  const double reach = 0.5 * std::hypot(4.8, 1.9) * std::cos(std::atan2(1.9, 4.8) - 0.25 * std::numbers::pi);
+  EXPECT_NEAR(car.distance({{0.0, 0.95 + reach + 0.3}, 0.25 * std::numbers::pi, 4.8, 1.9}), 0.3, 1e-9);
+  const OrientedBox turned{{6.0, 3.2}, 0.7, 4.8, 1.9};
+  EXPECT_NEAR(car.distance(turned), turned.distance(car), 1e-12);
+}
+
 }  // namespace
 }  // namespace arbiter::geometry

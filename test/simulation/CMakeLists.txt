@@ -47,3 +47,10 @@ add_test(NAME simulation_cli_drive_scenario_exit_codes
   COMMAND sh -c "$<TARGET_FILE:arbiter> drive --scenario unavoidable --out ${CMAKE_CURRENT_BINARY_DIR}/scenario-unavoidable; [ $? -eq 1 ] && grep -q '\"collisions\": 1' ${CMAKE_CURRENT_BINARY_DIR}/scenario-unavoidable/summary.json && $<TARGET_FILE:arbiter> drive --scenario false-alarm --out ${CMAKE_CURRENT_BINARY_DIR}/scenario-false-alarm")
 add_test(NAME simulation_cli_drive_help_lists_the_scenarios
   COMMAND sh -c "h=$($<TARGET_FILE:arbiter> drive --help) && for s in evade-pedestrian evade-blocked unavoidable false-alarm cut-in blocked-lane stalled-car; do echo \"$h\" | grep -q \"^  $s \" || { echo missing $s; exit 1; }; done")
+
+# CommonRoad benchmark runs (docs/commonroad.md): costs, the at-fault rule, the solution file,
+# handmade files of every goal kind, one short real scenario.
+find_package(pugixml REQUIRED)
+arbiter_test(simulation_commonroad_tests
+  SOURCES commonroad_run_test.cpp
+  LIBRARIES arbiter::simulation pugixml::pugixml)

@@ -190,3 +190,33 @@ if(TARGET arbiter_properties AND TARGET arbiter_behaviors)
   arbiter_cli_test(campaign_full_needs_simulator EXIT 2 ERROR "needs the simulator"
     ARGS campaign --graph full)
 endif()
+
+# `arbiter commonroad` (docs/commonroad.md): usage and bad input (exit 2, named), then two short
+# real scenarios: --jobs 1 and 2 give the same results.json (timings aside), and two shards merge
+# into the table of one run.
+if(TARGET arbiter_simulation)
+  set(cr_work ${CMAKE_CURRENT_BINARY_DIR}/commonroad)
+  file(MAKE_DIRECTORY ${cr_work}/empty)
+  arbiter_cli_test(commonroad_help EXIT 0
+    OUTPUT "usage: arbiter commonroad FILE\\|DIR\\.\\.\\. \\[--reactive\\].*arbiter commonroad merge DIR.*exit codes: 0 every scenario"
+    ARGS commonroad --help)
+  arbiter_cli_test(commonroad_listed EXIT 0 OUTPUT "commonroad +run CommonRoad scenarios closed loop" ARGS --help)
+  arbiter_cli_test(commonroad_empty_folder EXIT 2 ERROR "commonroad/empty: no \\.xml file in this folder"
+    ARGS commonroad ${cr_work}/empty)
+  arbiter_cli_test(commonroad_missing_file EXIT 2 ERROR "nowhere\\.xml: no such file or folder"
+    ARGS commonroad ${cr_work}/nowhere.xml)
+  arbiter_cli_test(commonroad_not_commonroad EXIT 2
+    ERROR "two_lanes\\.osm: not a CommonRoad file"
+    OUTPUT "two_lanes\\.osm \\| - \\| bad input"
+    ARGS commonroad --out ${cr_work}/bad ${PROJECT_SOURCE_DIR}/test/geometry/data/two_lanes.osm)
+  arbiter_cli_test(commonroad_bad_shard EXIT 2 ERROR "--shard needs I/N with 0 <= I < N, not '2/2'"
+    ARGS commonroad --shard 2/2 ${cr_work}/empty)
+  arbiter_cli_test(commonroad_merge_nothing EXIT 2 ERROR "empty: no results\\.json in it"
+    ARGS commonroad merge ${cr_work}/empty)
+  foreach(mode jobs shards)
+    add_test(NAME cli.commonroad_${mode}
+      COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/commonroad_batch.sh $<TARGET_FILE:arbiter>
+        ${PROJECT_SOURCE_DIR}/../shared/data ${cr_work}/${mode} ${mode})
+    set_tests_properties(cli.commonroad_${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  endforeach()
+endif()

@@ -20,6 +20,7 @@
 #include "arbiter/simulation/drive.hpp"
 #include "arbiter/simulation/recording.hpp"
 #include "arbiter/simulation/scenario.hpp"
+#include "arbiter/tools/args.hpp"
 #include "arbiter/tools/subcommand.hpp"
 #include "arbiter/tools/view.hpp"
 
@@ -59,18 +60,9 @@ std::string usage() {
   return text;
 }
 
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
 template <class T>
 T integer(std::string_view text, std::string_view option) {
-  T v{};
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc{} || end != text.data() + text.size()) {
-    throw UsageError(std::string(option) + " needs a non-negative integer, not '" + std::string(text) + "'");
-  }
-  return v;
+  return integerOption<T>(text, option);
 }
 
 double real(std::string_view text, std::string_view option) {

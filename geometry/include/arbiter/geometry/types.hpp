@@ -91,6 +91,8 @@ struct OrientedBox {
   /// Whether the two boxes share a point (separating-axis test on the four edge normals;
   /// touching boxes overlap).
   bool overlaps(const OrientedBox& other) const;
+  /// The shortest distance between the two boxes' outlines, 0 where they overlap.
+  double distance(const OrientedBox& other) const;
 };
 
 }  // namespace arbiter::geometry

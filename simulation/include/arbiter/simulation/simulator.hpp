@@ -41,6 +41,8 @@ struct DriveSetup {
   Pose2 start;
   double startSpeed = 0.0;
   std::optional<behaviors::ParkingGoal> parkingGoal;
+  /// Recorded road users that drive reactively (traffic.hpp), added to the traffic at the start.
+  std::vector<RecordedVehicle> recordedVehicles;
 };
 
 /// Seeded noise on the actuators (standard deviations; 0: off).
@@ -95,6 +97,14 @@ struct AgentTrack {
   std::vector<Point2> points;  ///< sampled once a second
 };
 
+/// The first contact of the ego's footprint with an object, as both were at that step.
+struct CollisionEvent {
+  double time = 0.0;
+  ObjectState object;
+  Pose2 ego;  ///< centre
+  double egoSpeed = 0.0;
+};
+
 struct Summary {
   std::string map;
   std::string graph;
@@ -114,12 +124,16 @@ struct Summary {
   std::string end;  ///< why the drive ended
   int collisions = 0;
   std::vector<std::string> collisionDetails;
+  std::vector<CollisionEvent> collisionEvents;  ///< one per collision, in order
   std::uint64_t offroadTicks = 0;
   int redLightViolations = 0;
   std::uint64_t contractBreaches = 0;
   std::uint64_t invariantViolations = 0;
   std::vector<std::string> violationDetails;  ///< the first ones, with their tick
   double minTtc = 0.0;  ///< s, infinity when nothing was ever closing in
+  /// m between the ego's footprint and the nearest object's box at a decision tick (0 when they
+  /// touch), infinity without objects.
+  double minDistance = 0.0;
   double maxAbsJerk = 0.0;
   int laneChanges = 0;
   std::map<std::string, double> behaviors;  ///< seconds active per behavior

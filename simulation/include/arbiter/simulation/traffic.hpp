@@ -64,6 +64,15 @@ struct EgoView {
   std::vector<geometry::LaneletRef> ahead;
 };
 
+/// A recorded road user that drives reactively (`arbiter commonroad --reactive`): it appears at
+/// its recorded initial state, follows its recorded lanelets with IDM (and MOBIL), reacts to the
+/// ego and to the others, and leaves at the end of its lanelets instead of reappearing elsewhere.
+struct RecordedVehicle {
+  ObjectState initial;                       ///< id, type, size, pose (centre), speed
+  double appearAt = 0.0;                     ///< s of simulation time
+  std::vector<geometry::LaneletRef> lanes;   ///< the lanelets its recording passes, in order
+};
+
 class Traffic {
  public:
   Traffic(std::shared_ptr<const behaviors::DrivingMap> map, TrafficParameters params, std::uint64_t seed);
@@ -73,6 +82,9 @@ class Traffic {
 
   /// Places the vehicles and pedestrians (away from the ego and from its way ahead).
   void populate(const EgoView& ego);
+  /// Adds a recorded vehicle as a reactive agent. One that is on no drivable lanelet (or whose
+  /// lanelet is unknown to the traffic's network) is refused: false.
+  bool addRecorded(const RecordedVehicle& vehicle);
   /// Objects that are not traffic (scripted, recorded) for this step: traffic treats them as
   /// obstacles and reports them among objects().
   void setExternal(std::vector<ObjectState> external);
