@@ -130,10 +130,10 @@ std::string road() {
 )";
 }
 
-std::string problem(const std::string& goal, int initialStep = 0, double speed = 8.0) {
+std::string problem(const std::string& goal, int initialStep = 0, double speed = 8.0, double x = 5.0) {
   return R"(  <planningProblem id="7">
     <initialState>
-      <position><point><x>5</x><y>0</y></point></position>
+      <position><point><x>)" + std::to_string(x) + R"(</x><y>0</y></point></position>
       <orientation><exact>0</exact></orientation>
       <time><exact>)" + std::to_string(initialStep) + R"(</exact></time>
       <velocity><exact>)" + std::to_string(speed) + R"(</exact></velocity>
@@ -263,6 +263,46 @@ TEST(simulation_CommonRoadRun, AFileThatIsNotCommonRoadIsBadInputNamingIt) {
   }
 }
 
+// A recorded car at 12 m/s from 2 m along the road, straight through where the ego starts from a
+// standstill at 30 m: replayed, it drives into the ego's rear (not the ego's fault); reactive, it
+// is an IDM agent that brakes behind the ego.
+TEST(simulation_CommonRoadRun, AFasterCarFromBehindHitsTheReplayButNotTheReactiveRun) {
+  std::string states;
+  for (int k = 1; k <= 60; ++k) {
+    states += "      <state><position><point><x>" + std::to_string(2.0 + 1.2 * k) +
+              "</x><y>0</y></point></position><orientation><exact>0</exact></orientation><time><exact>" +
+              std::to_string(k) + "</exact></time><velocity><exact>12</exact></velocity></state>\n";
+  }
+  const std::string body = R"(  <dynamicObstacle id="40">
+    <type>car</type>
+    <shape><rectangle><length>4.5</length><width>1.8</width></rectangle></shape>
+    <initialState>
+      <position><point><x>2</x><y>0</y></point></position>
+      <orientation><exact>0</exact></orientation>
+      <time><exact>0</exact></time>
+      <velocity><exact>12</exact></velocity>
+    </initialState>
+    <trajectory>
+)" + states + R"(    </trajectory>
+  </dynamicObstacle>
+)" + problem(R"(      <position><lanelet ref="2"/></position>
+      <time><intervalStart>50</intervalStart><intervalEnd>60</intervalEnd></time>
+)", 0, 0.0, 30.0);
+  const auto file = writeScenario("FromBehind", body);
+  const auto replayed = runCommonRoad(file, {});
+  ASSERT_FALSE(replayed.collisions.empty());
+  EXPECT_EQ(replayed.collisions.front().obstacle, 40);
+  EXPECT_FALSE(replayed.collisions.front().egoAtFault) << replayed.collisions.front().reason;
+  EXPECT_EQ(replayed.atFaultCollisions(), 0);
+  CommonRoadOptions reactive;
+  reactive.reactive = true;
+  const auto run = runCommonRoad(file, reactive);
+  EXPECT_TRUE(run.reactive);
+  EXPECT_TRUE(run.collisions.empty()) << run.collisions.front().reason;
+  EXPECT_GT(run.minDistance, 0.0);
+  EXPECT_LT(run.minDistance, 20.0);  // it came close: it was there, as an agent
+}
+
 // ---------------------------------------------------------------------------------------------
 // The solution file
 
@@ -316,6 +356,17 @@ TEST(simulation_CommonRoadRun, AngletReachesItsGoalAndItsResultsRoundTrip) {
   ASSERT_EQ(back.size(), 1u);
   EXPECT_EQ(resultsTable(back), resultsTable({run}));
   EXPECT_EQ(runJson(back.front()), runJson(run));
+}
+
+// The initial state of USA_Peach lies where the straight lanelet 43634 (no successor) and the left
+// turn 43648 overlap; the goal is beyond the turn. The best-aligned lanelet was the straight one,
+// and the run was refused ("no route from lanelet 43634").
+TEST(simulation_CommonRoadRun, PeachStartsOnTheTurnThatLeadsToItsGoal) {
+  const auto path = geometry::test::sharedData("commonroad/USA_Peach-4_8_T-1.xml");
+  ARBITER_REQUIRE_DATA(path);
+  const auto run = runCommonRoad(path, {});
+  ASSERT_TRUE(run.hasPlanningProblem);
+  EXPECT_EQ(run.route.rfind("lanelets 43648 -> 43616", 0), 0u) << run.route;
 }
 
 }  // namespace
