@@ -568,7 +568,13 @@ CommonRoadRun runCommonRoad(geometry::Scenario scenario, const CommonRoadOptions
     inputs.obstacleDistance.push_back(stepRecords[i] < obstacleDistance.size() ? obstacleDistance[stepRecords[i]] : kInf);
   }
   run.costs = costFunctions(run.trajectory, dt, inputs);
-  if (summaryOut != nullptr) *summaryOut = summary;
+  if (summaryOut != nullptr) {
+    // The drive's own ending (its route's goal, the time limit) is not the scenario's: the
+    // summary says what the run decided, by CommonRoad's goal.
+    *summaryOut = summary;
+    summaryOut->goalReached = run.goal.reached;
+    summaryOut->end = run.end + (run.goal.reached ? " " + run.goal.detail : ": " + run.goal.detail);
+  }
   return run;
 }
 

@@ -161,9 +161,13 @@ TEST(simulation_CommonRoadRun, AGoalOnlyByPositionIsLocatedOnTheMapAndReached) {
   // A rectangle 30..50 m along the road, no time, no obstacles: the run ends at the goal.
   const auto file = writeScenario("PositionGoal", problem(R"(      <position><rectangle><length>20</length><width>4</width><orientation>0</orientation><center><x>40</x><y>0</y></center></rectangle></position>
 )"));
-  const auto run = runCommonRoad(file, {});
+  Summary summary;
+  const auto run = runCommonRoad(file, {}, &summary);
   ASSERT_TRUE(run.hasPlanningProblem);
   EXPECT_EQ(run.planningProblem, 7);
+  // summary.json says what the run decided, not the drive's own route goal.
+  EXPECT_TRUE(summary.goalReached);
+  EXPECT_EQ(summary.end.rfind("goal reached at time step ", 0), 0u) << summary.end;
   EXPECT_TRUE(run.goal.reached) << run.goal.detail;
   EXPECT_EQ(run.end, "goal reached");
   EXPECT_NE(run.route.find("lanelets 1 -> "), std::string::npos) << run.route;
