@@ -68,6 +68,16 @@ struct CallCounts {
   int estimate = 0;  ///< cost estimator calls for it as an option (counted by the caller's estimator)
 };
 
+namespace detail {
+// The throwing paths of the abstract behaviors, kept out of line: where the compiler inlines a
+// behavior's call into the kernel (it may, the class is final), its cold path then costs the hot
+// path no registers.
+[[noreturn]] ARBITER_OUT_OF_LINE inline void throwScriptedFault(const char* what) { throw std::runtime_error(what); }
+[[noreturn]] ARBITER_OUT_OF_LINE inline void throwMissingEntry(std::int32_t index) {
+  throw std::out_of_range("abstract inputs have no entry for node " + std::to_string(index));
+}
+}  // namespace detail
+
 class AbstractBehavior final : public Behavior<AbstractInputs, AbstractCommand> {
  public:
   AbstractBehavior(std::string name, std::int32_t index, Contracts contracts,
@@ -77,19 +87,19 @@ class AbstractBehavior final : public Behavior<AbstractInputs, AbstractCommand> 
   bool invocation(const AbstractInputs& in, Time now) override {
     ++calls(now).invocation;
     const auto& v = at(in);
-    if (v.fault == Fault::InvocationThrows) throw std::runtime_error("scripted fault in invocation");
+    if (v.fault == Fault::InvocationThrows) detail::throwScriptedFault("scripted fault in invocation");
     return v.invocation;
   }
   bool commitment(const AbstractInputs& in, Time now) override {
     ++calls(now).commitment;
     const auto& v = at(in);
-    if (v.fault == Fault::CommitmentThrows) throw std::runtime_error("scripted fault in commitment");
+    if (v.fault == Fault::CommitmentThrows) detail::throwScriptedFault("scripted fault in commitment");
     return v.commitment;
   }
   AbstractCommand command(const AbstractInputs& in, Time now) override {
     ++calls(now).command;
     const auto& v = at(in);
-    if (v.fault == Fault::CommandThrows) throw std::runtime_error("scripted fault in command");
+    if (v.fault == Fault::CommandThrows) detail::throwScriptedFault("scripted fault in command");
     return AbstractCommand{index_, v.accepted, v.cost, v.costThrows};
   }
   void gainControl(const AbstractInputs&, Time now) override {
@@ -110,9 +120,7 @@ class AbstractBehavior final : public Behavior<AbstractInputs, AbstractCommand> 
 
  private:
   const LeafInputs& at(const AbstractInputs& in) const {
-    if (static_cast<std::size_t>(index_) >= in.nodes.size()) {
-      throw std::out_of_range("abstract inputs have no entry for node " + std::to_string(index_));
-    }
+    if (static_cast<std::size_t>(index_) >= in.nodes.size()) detail::throwMissingEntry(index_);
     return in.nodes[static_cast<std::size_t>(index_)];
   }
   CallCounts& calls(Time now) noexcept {

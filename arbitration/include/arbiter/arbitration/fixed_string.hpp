@@ -16,7 +16,9 @@ class FixedString {
  public:
   static constexpr std::size_t kCapacity = N;
 
-  constexpr FixedString() noexcept = default;
+  constexpr FixedString() noexcept : data_{} {}
+  // Only the first size() characters of a string made from text are set: making one (a verdict,
+  // a reason) then costs the text's length, not the capacity's.
   constexpr FixedString(std::string_view text) noexcept { assign(text); }  // NOLINT: implicit by design
   constexpr FixedString(const char* text) noexcept : FixedString(std::string_view(text)) {}  // NOLINT
 
@@ -48,7 +50,7 @@ class FixedString {
   friend std::ostream& operator<<(std::ostream& out, const FixedString& s) { return out << s.view(); }
 
  private:
-  char data_[N]{};
+  char data_[N];  // only the first size_ characters are ever read
   std::size_t size_ = 0;
 };
 

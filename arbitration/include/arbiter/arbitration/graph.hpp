@@ -648,8 +648,10 @@ class Graph {
 
   // ----- selection (A3-A5, P1, Q2-Q4, R1-R3, K1-K5) ----------------------------------------
 
+  // select() and its schemes are inlined into evaluateArbitrator(): one stack frame per
+  // arbitrator level instead of three (the recursion passes through evaluateArbitrator only).
   template <bool Traced>
-  bool select(std::int32_t i) {
+  ARBITER_HOT_INLINE bool select(std::int32_t i) {
     const Slot& sl = slot(i);
     if (sl.kind == NodeKind::Sequence) return selectSequence<Traced>(i);
     if (sl.childCount == 0) return fail<Traced>(i, Outcome::NoDecision, "no options");
@@ -682,7 +684,7 @@ class Graph {
   }
 
   template <bool Traced>
-  bool selectPriority(std::int32_t i, std::int32_t skip) {
+  ARBITER_HOT_INLINE bool selectPriority(std::int32_t i, std::int32_t skip) {
     const Slot& sl = slot(i);
     for (std::int32_t k = 0; k < sl.childCount; ++k) {
       if (k == skip) continue;
@@ -693,7 +695,7 @@ class Graph {
   }
 
   template <bool Traced>
-  bool selectCost(std::int32_t i, std::int32_t active, std::int32_t skip) {
+  ARBITER_HOT_INLINE bool selectCost(std::int32_t i, std::int32_t active, std::int32_t skip) {
     const Slot& sl = slot(i);
     std::int32_t best = -1;
     double bestCost = 0.0;
@@ -730,7 +732,7 @@ class Graph {
   }
 
   template <bool Traced>
-  bool selectRandom(std::int32_t i, std::int32_t skip) {
+  ARBITER_HOT_INLINE bool selectRandom(std::int32_t i, std::int32_t skip) {
     Slot& sl = slot(i);
     // Each arbitrator owns the slice of the candidate pool beside its options, so a nested
     // random arbitrator evaluated from within this loop cannot disturb it.
@@ -761,7 +763,7 @@ class Graph {
   }
 
   template <bool Traced>
-  bool selectSequence(std::int32_t i) {
+  ARBITER_HOT_INLINE bool selectSequence(std::int32_t i) {
     const Slot& sl = slot(i);
     if (sl.childCount == 0) return fail<Traced>(i, Outcome::NoDecision, "no steps");
     const std::int32_t k = sl.activeChild;
@@ -786,16 +788,21 @@ class Graph {
   // The new path (G2) is compared with the old one, kept in path_: both start at the root, so
   // they share a prefix and differ below it. The prefix stays in control (L3); only the old
   // tail loses control and only the new tail gains it.
+  // Inlined into tick(): it runs once per tick, and its own frame would cost more than its walk.
   template <bool Traced>
-  void commit(bool decided) {
-    // The shared prefix. An accepted arbitrator has a selected option and a behavior none, so
-    // the walk ends at the behavior.
+  ARBITER_HOT_INLINE void commit(bool decided) {
+    // The shared prefix: both paths start at the root, and the next node of the old path is on
+    // the new one as long as the node before selected its active option again. (Each node of
+    // the shared prefix is on the new path, so it was evaluated and accepted in this tick and its
+    // selectedChild is this tick's.) i is the first node of the new path's tail, -1 for none.
     std::size_t shared = 0;
     std::int32_t i = decided ? 0 : -1;
-    while (i >= 0 && shared < pathLength_ && path_[shared] == i) {
-      const auto k = slot(i).selectedChild;
-      i = k >= 0 ? child(i, k) : -1;
-      ++shared;
+    if (decided && pathLength_ > 0) {
+      const std::int32_t* const oldPath = path_.data();
+      const Slot* last = &slot(0);
+      shared = 1;
+      while (shared < pathLength_ && last->selectedChild == last->activeChild) last = &slot(oldPath[shared++]);
+      i = last->behavior ? -1 : last->children[last->selectedChild];  // the old leaf ends both paths
     }
     // L2: nodes leaving control lose it, deepest first, before anyone gains it.
     for (std::size_t d = pathLength_; d-- > shared;) {
