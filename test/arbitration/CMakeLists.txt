@@ -1,5 +1,5 @@
 arbiter_test(arbitration_tests
-  SOURCES conditions_test.cpp schemes_test.cpp lifecycle_test.cpp paper_graphs_test.cpp
+  SOURCES conditions_test.cpp schemes_test.cpp random_test.cpp lifecycle_test.cpp paper_graphs_test.cpp
   LIBRARIES arbiter::arbitration arbiter::examples)
 
 # Own executable: it replaces the global allocation functions to count them.
