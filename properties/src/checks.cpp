@@ -569,6 +569,12 @@ std::string computedAsReference(const Run& run, const TickRecord& r, const Refer
       return "the cost estimator of option " + nameOf(run, node) + " was called " + std::to_string(calls.estimate) +
              "x, K1/S1 say " + std::to_string(ref.costed[u] ? 1 : 0) + "x";
     }
+    if (rec.violations != ref.breaches[u]) {  // C1-C5, derived from the reference, not the kernel's counts
+      std::ostringstream os;
+      os << "the trace records breaches 0x" << std::hex << static_cast<int>(rec.violations) << " for " << nameOf(run, node)
+         << ", the declared contracts and what S2 computes give 0x" << static_cast<int>(ref.breaches[u]) << " (C1-C5)";
+      return os.str();
+    }
   }
   return {};
 }

@@ -124,6 +124,15 @@ void contractMonitors(const Scope& scope) {
   }
 }
 
+// The reference comparison, half of the cases with inputs that break the declared contracts:
+// the decisions do not depend on them, and the trace's breaches are compared with the ones the
+// reference derives (a second observation of the monitors, beside C_ContractMonitors).
+void referenceConformance(const Scope& scope) {
+  InputConfig inputs;
+  inputs.breakContracts = *rc::gen::element(false, true);
+  require(check::conformance(runCase(drawCase(scope, false, inputs))));
+}
+
 void determinism(const Scope& scope) {
   const auto c = drawCase(scope, false);
   const auto a = runCase(c);
@@ -190,9 +199,9 @@ std::vector<Property> makeRegistry() {
        false, &contractMonitors},
       {"Determinism", "G1, R1", "the same state and inputs give the same decisions, traces and notifications", false, &determinism},
       {"Replay", "G1", "restoring a recorded state and re-running the table reproduces the recording", false, &replay},
-      {"Conformance", "all: G2, S1, S2, A1-A6, P1, Q1-Q4, R1-R3, K1-K4, V1, V2, L1-L3, D1",
-       "the kernel agrees with the reference model of docs/semantics.md (reference.hpp) tick by tick, also in what it computes",
-       false, &simple<&conformance>},
+      {"Conformance", "all: G2, S1, S2, A1-A6, P1, Q1-Q4, R1-R3, K1-K4, V1, V2, C1-C4, L1-L3, D1",
+       "the kernel agrees with the reference model of docs/semantics.md (reference.hpp) tick by tick, also in what it computes and the breaches it records",
+       false, &referenceConformance},
   };
 }
 

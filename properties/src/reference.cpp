@@ -244,6 +244,32 @@ ReferenceTick referenceTick(const arb::GraphStructure& s, const arb::GraphState&
   out.decided = !s.empty() && applicable(0) && eval(0);  // D1
   out.leaf = out.decided ? leafOf[0] : -1;
 
+  // C1-C5: the breaches this tick's computations meet, from the declared contracts, the inputs
+  // and what S2 computes (never from the kernel's call counts).
+  out.breaches.assign(n, arb::ContractViolation::None);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& info = s[i];
+    auto& b = out.breaches[i];
+    if (info.kind == NodeKind::Behavior) {
+      const auto& v = in.nodes[i];
+      const bool invAsked = out.invocationComputed[i];
+      const bool comAsked = out.commitmentComputed[i];
+      if (info.contracts.alwaysInvocable && invAsked && !leafInvocation(v)) b = b | arb::ContractViolation::NotInvocable;  // C1
+      if (info.contracts.neverCommits && comAsked && leafCommitment(v)) b = b | arb::ContractViolation::Committed;  // C2
+      const bool threw = (v.fault == arb::Fault::InvocationThrows && invAsked) ||
+                         (v.fault == arb::Fault::CommitmentThrows && comAsked) ||
+                         (v.fault == arb::Fault::CommandThrows && out.evaluated[i]);
+      if (info.contracts.noThrow && threw) b = b | arb::ContractViolation::Threw;  // C4
+    } else if (info.kind == NodeKind::Cost && info.finiteCost) {
+      for (auto c : info.children) {  // C5: an estimate of this tick was NaN or its estimator threw
+        const auto u = static_cast<std::size_t>(c);
+        if (!out.costed[u]) continue;
+        const auto& leafInputs = in.nodes[static_cast<std::size_t>(leafOf[u])];
+        if (leafInputs.costThrows || std::isnan(leafInputs.cost)) b = b | arb::ContractViolation::CostNotFinite;
+      }
+    }
+  }
+
   // G2: the new path and state.
   std::vector<std::int32_t> newPath;
   for (std::int32_t i = out.decided ? 0 : -1; i >= 0;) {

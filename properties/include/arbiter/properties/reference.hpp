@@ -52,6 +52,9 @@ struct ReferenceTick {
   std::vector<bool> commitmentComputed;  ///< per node: S2 computes its commitment (A2: only in control)
   std::vector<bool> verified;            ///< per behavior: its command goes to the verifier (V1, V2)
   std::vector<bool> costed;              ///< per option of a cost arbitrator: its estimator is called (K1)
+  /// Per node: the contract breaches of this tick (C1-C5), from the declared contracts, the
+  /// inputs and the computations above; what the trace's violations must say.
+  std::vector<arb::ContractViolation> breaches;
   arb::GraphState after;
   /// Notifications in order (L1-L2), of every node; filter by kind to compare with the
   /// abstract behaviors' log.
