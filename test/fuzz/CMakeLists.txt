@@ -23,7 +23,7 @@ if(ARBITER_FUZZ)
     target_link_options(fuzz_${harness} PRIVATE -fsanitize=fuzzer)
     set_target_properties(fuzz_${harness} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz-bin)
   endforeach()
-else()
+elseif(TARGET arbiter_verification AND TARGET arbiter_geometry)  # not in builds that skip them (scripts/mutation-test)
   arbiter_test(fuzz_replay_test
     SOURCES replay_test.cpp verification_harnesses.cpp geometry_harnesses.cpp seeds.cpp
     LIBRARIES arbiter::verification arbiter::geometry)
