@@ -33,7 +33,7 @@ if(ARBITER_FUZZ)
     target_link_options(fuzz_${harness} PRIVATE -fsanitize=fuzzer)
     set_target_properties(fuzz_${harness} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz-bin)
   endforeach()
-else()
+elseif(TARGET arbiter_verification AND TARGET arbiter_geometry)  # not in builds that skip them (scripts/mutation-test)
   if(TARGET arbiter_simulation)
     arbiter_test(fuzz_replay_test
       SOURCES replay_test.cpp verification_harnesses.cpp geometry_harnesses.cpp simulation_harnesses.cpp seeds.cpp
